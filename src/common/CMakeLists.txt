@@ -1,0 +1,10 @@
+# leakd_common: configuration types and loader (yaml-cpp), protocol encoding, logging setup.
+add_library(leakd_common
+  src/config_error.cpp
+  src/config_loader.cpp
+  src/detector_config.cpp
+  src/pipe_config.cpp
+  src/yaml_reader.cpp)
+add_library(leakd::common ALIAS leakd_common)
+target_include_directories(leakd_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(leakd_common PUBLIC leakd_core yaml-cpp PRIVATE leakd_warnings)

@@ -1,0 +1,40 @@
+#pragma once
+// The whole configuration of leakd, leaksim and the HAL, as plain structs.
+// Each section is loaded by its own reader (src/common/src/*_config.cpp).
+
+#include <string>
+#include <vector>
+
+#include "leakd/core/engine_config.hpp"
+
+namespace leakd::common {
+
+/// A leak-test valve (V-1..V-3 on the prototype).
+struct ValveConfig {
+    std::string name;
+    double position_m = 0.0;  ///< equivalent-length position
+    double real_m = 0.0;      ///< real position along the pipe
+    double diameter_m = 0.0;
+    double opening_time_s = 0.0;  ///< full stroke
+};
+
+struct Config {
+    std::string path;            ///< where it was loaded from
+    core::EngineConfig engine;   ///< sections pipe and detector
+    std::vector<ValveConfig> valves;
+
+    [[nodiscard]] const ValveConfig* valve(const std::string& name) const {
+        for (const auto& v : valves)
+            if (v.name == name) return &v;
+        return nullptr;
+    }
+};
+
+/// Loads and validates a configuration file. Throws ConfigError naming file, line, column and
+/// key for a syntax error, an unknown key, a wrong type, a missing or out-of-range value, and
+/// for the cross-checks of the core (sampling period against Z/(N·b), ...).
+Config load_config(const std::string& path);
+/// The same from text; `name` stands for the file in messages.
+Config parse_config(const std::string& text, const std::string& name);
+
+}  // namespace leakd::common

@@ -1,0 +1,81 @@
+// The `detector:` section: the LDI algorithm's parameters (ALGORITHM.md §2–9).
+
+#include <limits>
+
+#include "leakd/common/config_sections.hpp"
+
+namespace leakd::common {
+namespace {
+
+constexpr std::int64_t max_samples = 10'000'000;  // ~14 days at 0.118 s: a typing error beyond
+
+core::SignalCheckParams load_check(YamlMap m) {
+    core::SignalCheckParams p;
+    p.min = m.number("min", -std::numeric_limits<double>::infinity());
+    p.max = m.number("max", std::numeric_limits<double>::infinity());
+    if (!(p.min < p.max)) m.fail("max", "must exceed min");
+    p.max_step = m.number("max_step", 0.0, Range::non_negative());
+    p.spike_samples = static_cast<int>(m.integer("spike_samples", 0, 0, max_samples));
+    p.stuck_samples = static_cast<int>(m.integer("stuck_samples", 0, 0, max_samples));
+    m.finish();
+    return p;
+}
+
+}  // namespace
+
+void load_detector_section(YamlMap d, core::EngineConfig& e) {
+    e.reaches = static_cast<int>(d.integer("reaches", 2, 100000));
+    e.sample_period_s = d.number("sample_period_s", Range::positive());
+    e.filter_alpha = d.number("filter_alpha", Range{0.0, 1.0, false, true});
+    e.startup_s = d.number("startup_s", Range::non_negative());
+    e.fault_recovery_s = d.number("fault_recovery_s", Range::non_negative());
+
+    YamlMap corr = d.map("correlation");
+    e.correlation_lambda = corr.number("lambda", Range::open_unit());
+    e.correlation_shifts = static_cast<int>(corr.integer("shifts", 0, 100000));
+    e.threshold = corr.number("threshold", Range::negative());
+    corr.finish();
+
+    YamlMap iso = d.map("isolation");
+    e.isolation_method = iso.choice<core::IsolationMethod>(
+        "method", core::IsolationMethod::exact,
+        {{"exact", core::IsolationMethod::exact},
+         {"linearised", core::IsolationMethod::linearised},
+         {"sign_free", core::IsolationMethod::sign_free}});
+    e.isolation_mu = iso.number("mu", Range::open_unit());
+    e.isolation_shifts = static_cast<int>(iso.integer("shifts", 0, 0, 100000));
+    e.isolation_settle_s = iso.number("settle_s", Range::non_negative());
+    e.isolation_window = static_cast<int>(iso.integer("window_samples", 1, max_samples));
+    iso.finish();
+
+    YamlMap mag = d.map("magnitude");
+    e.magnitude_window = static_cast<int>(mag.integer("window_samples", 1, max_samples));
+    mag.finish();
+
+    YamlMap fr = d.map("friction");
+    e.initial_friction = fr.choice<core::InitialFriction>(
+        "initial", {{"datasheet", core::InitialFriction::datasheet},
+                    {"swamee_jain", core::InitialFriction::swamee_jain}});
+    e.friction_datasheet = fr.number("datasheet", Range{0.0, 1.0, true, false});
+    e.roughness_m = fr.number("roughness_m", 0.0, Range::non_negative());
+    e.friction.zeta = fr.number("zeta", Range{0.0, 1.0, false, true});
+    e.friction.min_flow_m3s = fr.number("min_flow_m3s", Range::non_negative());
+    e.friction.f_min = fr.number("f_min", Range::non_negative());
+    e.friction.f_max = fr.number("f_max", Range::positive());
+    if (!(e.friction.f_min < e.friction.f_max)) fr.fail("f_max", "must exceed f_min");
+    e.freeze_window = static_cast<int>(fr.integer("freeze_window_samples", 1, max_samples));
+    e.freeze_offset = static_cast<int>(fr.integer("freeze_offset_samples", 0, max_samples));
+    fr.finish();
+
+    e.checks = {};
+    if (auto checks = d.optional_map("checks")) {
+        for (std::size_t i = 0; i < core::channel_count; ++i) {
+            const std::string name(core::channel_name(static_cast<core::Channel>(i)));
+            if (auto c = checks->optional_map(name)) e.checks[i] = load_check(*c);
+        }
+        checks->finish();
+    }
+    d.finish();
+}
+
+}  // namespace leakd::common

@@ -1,0 +1,84 @@
+#pragma once
+// The LDI engine: filters (31), observer (12)–(13), residuals (14), detector (15)–(16),
+// friction adaptation and freezing (21)–(29), isolation (17)–(19) and magnitude (20), composed
+// with the states of ARCHITECTURE.md. step() allocates nothing and takes no locks: every buffer
+// is sized in the constructor.
+
+#include <array>
+#include <cstdint>
+
+#include "leakd/core/cross_correlation_detector.hpp"
+#include "leakd/core/engine_config.hpp"
+#include "leakd/core/estimate.hpp"
+#include "leakd/core/fading_filter.hpp"
+#include "leakd/core/friction_estimator.hpp"
+#include "leakd/core/leak_locator.hpp"
+#include "leakd/core/moc_observer.hpp"
+#include "leakd/core/position_map.hpp"
+#include "leakd/core/running_window.hpp"
+#include "leakd/core/sample.hpp"
+#include "leakd/core/signal_validator.hpp"
+
+namespace leakd::core {
+
+class Engine {
+public:
+    /// Validates the configuration (throws ParameterError) and allocates every buffer.
+    explicit Engine(const EngineConfig& config);
+
+    /// Processes one sample and returns the estimate for it.
+    Estimate step(const Sample& sample);
+
+    /// Acknowledges a raised alarm without clearing it. False when there is none.
+    bool acknowledge();
+    /// Clears a raised alarm (after repair): friction adapts again after a new warm-up.
+    /// False when there is no alarm to clear.
+    bool rearm();
+
+    [[nodiscard]] EngineState state() const { return state_; }
+    [[nodiscard]] bool leak_latched() const { return latched_; }
+    [[nodiscard]] const DerivedPipe& pipe() const { return pipe_; }
+    [[nodiscard]] const EngineConfig& config() const { return config_; }
+    [[nodiscard]] const PositionMap& position_map() const { return map_; }
+    [[nodiscard]] const MocObserver& observer() const { return observer_; }
+    [[nodiscard]] std::uint64_t samples() const { return k_; }
+
+private:
+    void start(const Sample& s);
+    void restart_after_fault(const Sample& s);
+    void raise_alarm(double t_s);
+    double friction_in_use() const { return frozen_ ? friction_frozen_ : friction_.value(); }
+    static std::uint64_t samples_for(double seconds, double period);
+
+    EngineConfig config_;
+    DerivedPipe pipe_;
+    PositionMap map_;
+    std::array<FadingFilter, channel_count> filters_;
+    std::array<SignalValidator, channel_count> validators_;
+    MocObserver observer_;
+    FrictionEstimator friction_;
+    FrictionFreezer freezer_;
+    CrossCorrelationDetector detector_;
+    LeakLocator locator_;
+    RunningWindow magnitude_, balance_, positions_;
+
+    std::uint64_t startup_samples_, recovery_samples_, settle_samples_;
+
+    EngineState state_ = EngineState::starting;
+    EngineState state_before_fault_ = EngineState::starting;
+    bool started_ = false;
+    bool latched_ = false;       ///< a leak alarm is raised (until rearm)
+    bool acknowledged_ = false;
+    bool frozen_ = false;
+    double friction_frozen_ = Estimate::none;
+    double alarm_t_s_ = Estimate::none;
+    double phi_at_alarm_ = Estimate::none;
+    std::uint64_t k_ = 0;               ///< samples processed
+    std::uint64_t warmup_left_ = 0;     ///< samples until STARTING ends, or decisions resume
+    std::uint64_t isolate_from_ = 0;    ///< sample index from which positions are estimated
+    std::uint8_t fault_mask_ = 0;
+    std::uint32_t pending_events_ = 0;  ///< from ack/rearm, reported with the next sample
+    EngineState last_reported_ = EngineState::starting;
+};
+
+}  // namespace leakd::core

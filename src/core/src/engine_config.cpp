@@ -1,0 +1,80 @@
+#include "leakd/core/engine_config.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace leakd::core {
+namespace {
+
+[[noreturn]] void fail(const char* key, double value, const char* expected) {
+    std::ostringstream msg;
+    msg << value << " is out of range: " << expected;
+    throw ParameterError(key, msg.str());
+}
+
+void in_open_unit(double v, const char* key) {
+    if (!(v > 0.0 && v < 1.0)) fail(key, v, "it must be strictly between 0 and 1");
+}
+void in_half_open_unit(double v, const char* key) {
+    if (!(v >= 0.0 && v < 1.0)) fail(key, v, "it must be in [0, 1)");
+}
+void positive(double v, const char* key) {
+    if (!(v > 0.0) || !std::isfinite(v)) fail(key, v, "it must be positive");
+}
+void non_negative(double v, const char* key) {
+    if (!(v >= 0.0) || !std::isfinite(v)) fail(key, v, "it must be zero or positive");
+}
+void count_at_least(int v, int lo, const char* key) {
+    if (v < lo) {
+        std::ostringstream msg;
+        msg << v << " is out of range: it must be at least " << lo;
+        throw ParameterError(key, msg.str());
+    }
+}
+
+}  // namespace
+
+DerivedPipe validate(const EngineConfig& c) {
+    const DerivedPipe d = derive_pipe(c.pipe, c.reaches, c.sample_period_s);
+    in_half_open_unit(c.filter_alpha, "detector.filter_alpha");
+    in_open_unit(c.correlation_lambda, "detector.correlation.lambda");
+    count_at_least(c.correlation_shifts, 0, "detector.correlation.shifts");
+    if (!(c.threshold < 0.0)) fail("detector.correlation.threshold", c.threshold, "it must be negative");
+    in_open_unit(c.isolation_mu, "detector.isolation.mu");
+    count_at_least(c.isolation_shifts, 0, "detector.isolation.shifts");
+    non_negative(c.isolation_settle_s, "detector.isolation.settle_s");
+    count_at_least(c.isolation_window, 1, "detector.isolation.window_samples");
+    count_at_least(c.magnitude_window, 1, "detector.magnitude.window_samples");
+    positive(c.friction_datasheet, "detector.friction.datasheet");
+    non_negative(c.roughness_m, "detector.friction.roughness_m");
+    in_half_open_unit(c.friction.zeta, "detector.friction.zeta");
+    non_negative(c.friction.min_flow_m3s, "detector.friction.min_flow_m3s");
+    if (!(c.friction.f_min < c.friction.f_max))
+        fail("detector.friction.f_max", c.friction.f_max, "it must exceed detector.friction.f_min");
+    count_at_least(c.freeze_window, 1, "detector.friction.freeze_window_samples");
+    count_at_least(c.freeze_offset, 0, "detector.friction.freeze_offset_samples");
+    non_negative(c.startup_s, "detector.startup_s");
+    non_negative(c.fault_recovery_s, "detector.fault_recovery_s");
+    for (std::size_t i = 0; i < channel_count; ++i) {
+        const SignalCheckParams& p = c.checks[i];
+        if (!(p.min < p.max)) {
+            std::ostringstream msg;
+            msg << "min = " << p.min << " must be below max = " << p.max;
+            throw ParameterError(
+                "detector.checks." + std::string(channel_name(static_cast<Channel>(i))),
+                msg.str());
+        }
+        non_negative(p.max_step, "detector.checks.*.max_step");
+        count_at_least(p.stuck_samples, 0, "detector.checks.*.stuck_samples");
+        count_at_least(p.spike_samples, 0, "detector.checks.*.spike_samples");
+    }
+    try {
+        const PositionMap check(c.position_map);
+        (void)check;
+    } catch (const std::invalid_argument& e) {
+        throw ParameterError("pipe.positions", e.what());
+    }
+    return d;
+}
+
+}  // namespace leakd::core

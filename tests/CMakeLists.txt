@@ -1,0 +1,5 @@
+add_subdirectory(unit)
+if(LEAKD_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

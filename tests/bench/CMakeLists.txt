@@ -1,0 +1,3 @@
+add_executable(bench_engine bench_engine.cpp)
+target_link_libraries(bench_engine PRIVATE leakd_core benchmark::benchmark leakd_warnings)
+target_include_directories(bench_engine PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/core)

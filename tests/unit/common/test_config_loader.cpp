@@ -1,0 +1,168 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include "leakd/common/config.hpp"
+#include "leakd/common/config_error.hpp"
+
+using leakd::common::ConfigError;
+using leakd::common::load_config;
+using leakd::common::parse_config;
+using testing::HasSubstr;
+
+namespace {
+
+std::string prototype_text() {
+    std::ifstream in(std::string(LEAKD_SOURCE_DIR) + "/config/prototype.yaml");
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+/// The prototype with one line replaced (the first line matching `pattern`).
+std::string with_line(const std::string& pattern, const std::string& replacement) {
+    std::string text = prototype_text();
+    const std::regex re(pattern);
+    std::smatch m;
+    if (!std::regex_search(text, m, re)) throw std::runtime_error("pattern not found: " + pattern);
+    return text.substr(0, m.position(0)) + replacement + text.substr(m.position(0) + m.length(0));
+}
+
+int line_of(const std::string& text, const std::string& needle) {
+    const auto pos = text.find(needle);
+    if (pos == std::string::npos) return -1;
+    return 1 + static_cast<int>(std::count(text.begin(), text.begin() + pos, '\n'));
+}
+
+ConfigError error_of(const std::string& text) {
+    try {
+        (void)parse_config(text, "test.yaml");
+    } catch (const ConfigError& e) {
+        return e;
+    }
+    ADD_FAILURE() << "expected a ConfigError";
+    return ConfigError({}, "", "none");
+}
+
+TEST(ConfigLoader, ThePrototypeLoads) {
+    const auto c = load_config(std::string(LEAKD_SOURCE_DIR) + "/config/prototype.yaml");
+    EXPECT_EQ(c.engine.reaches, 2);
+    EXPECT_DOUBLE_EQ(c.engine.pipe.length_m, 85.0);
+    EXPECT_DOUBLE_EQ(c.engine.filter_alpha, 0.95);
+    EXPECT_DOUBLE_EQ(c.engine.correlation_lambda, 0.99);
+    EXPECT_EQ(c.engine.correlation_shifts, 10);
+    EXPECT_DOUBLE_EQ(c.engine.threshold, -6e-9);
+    EXPECT_DOUBLE_EQ(c.engine.isolation_mu, 0.995);
+    EXPECT_EQ(c.engine.magnitude_window, 200);
+    EXPECT_DOUBLE_EQ(c.engine.friction.zeta, 0.05);
+    EXPECT_EQ(c.engine.freeze_window, 170);
+    EXPECT_EQ(c.engine.freeze_offset, 127);
+    EXPECT_EQ(c.engine.isolation_method, leakd::core::IsolationMethod::exact);
+    ASSERT_EQ(c.valves.size(), 3u);
+    EXPECT_EQ(c.valves[0].name, "V-1");
+    EXPECT_DOUBLE_EQ(c.valves[0].position_m, 20.0);
+    EXPECT_DOUBLE_EQ(c.valves[1].real_m, 32.45);
+    EXPECT_EQ(c.engine.position_map.size(), 5u);
+    EXPECT_DOUBLE_EQ(c.engine.checks[2].max, 7.5);
+}
+
+TEST(ConfigLoader, UnknownKeyNamesKeyAndLine) {
+    const std::string text = with_line("    mu: 0\\.995", "    mu: 0.995\n    muu: 0.9");
+    const auto e = error_of(text);
+    EXPECT_EQ(e.key(), "detector.isolation.muu");
+    EXPECT_EQ(e.where().line, line_of(text, "muu"));
+    EXPECT_GT(e.where().column, 0);
+    EXPECT_THAT(e.what(), HasSubstr("test.yaml:" + std::to_string(line_of(text, "muu"))));
+    EXPECT_THAT(e.what(), HasSubstr("unknown key"));
+}
+
+TEST(ConfigLoader, WrongTypeNamesKeyLineAndValue) {
+    const std::string text = with_line("shifts: 10 ", "shifts: ten ");
+    const auto e = error_of(text);
+    EXPECT_EQ(e.key(), "detector.correlation.shifts");
+    EXPECT_EQ(e.where().line, line_of(text, "shifts: ten"));
+    EXPECT_THAT(e.what(), HasSubstr("expected an integer, got 'ten'"));
+}
+
+TEST(ConfigLoader, OutOfRangeNamesKeyAndRange) {
+    const std::string text = with_line("lambda: 0\\.99", "lambda: 1.5");
+    const auto e = error_of(text);
+    EXPECT_EQ(e.key(), "detector.correlation.lambda");
+    EXPECT_EQ(e.where().line, line_of(text, "lambda: 1.5"));
+    EXPECT_THAT(e.what(), HasSubstr("1.5 is out of range: it must be in (0, 1)"));
+    const auto t = error_of(with_line("threshold: -6\\.0e-9", "threshold: 6.0e-9"));
+    EXPECT_EQ(t.key(), "detector.correlation.threshold");
+    EXPECT_THAT(t.what(), HasSubstr("less than 0"));
+}
+
+TEST(ConfigLoader, MissingValueNamesKeyAndItsSection) {
+    const std::string text = with_line("  diameter_m: 0\\.0635 .*\n", "");
+    const auto e = error_of(text);
+    EXPECT_EQ(e.key(), "pipe");
+    EXPECT_THAT(e.what(), HasSubstr("'diameter_m' is missing (pipe.diameter_m)"));
+    EXPECT_EQ(e.where().line, line_of(text, "length_m"));  // the section's first line
+}
+
+TEST(ConfigLoader, SyntaxErrorNamesLine) {
+    const std::string text = with_line("  reaches: 2 ", "  reaches: [2 ");
+    const auto e = error_of(text);
+    EXPECT_THAT(e.what(), HasSubstr("YAML syntax error"));
+    EXPECT_GT(e.where().line, 0);
+}
+
+TEST(ConfigLoader, PeriodMismatchIsLocatedAtTheSamplePeriod) {
+    const std::string text = with_line("sample_period_s: 0\\.118", "sample_period_s: 0.059");
+    const auto e = error_of(text);
+    EXPECT_EQ(e.key(), "detector.sample_period_s");
+    EXPECT_EQ(e.where().line, line_of(text, "sample_period_s: 0.059"));
+    EXPECT_THAT(e.what(), HasSubstr("reaches: 4 would fit"));
+}
+
+TEST(ConfigLoader, DuplicateKeyIsRefused) {
+    const std::string text = with_line("  reaches: 2 ", "  reaches: 2\n  reaches: 3 ");
+    const auto e = error_of(text);
+    EXPECT_EQ(e.key(), "detector.reaches");
+    EXPECT_THAT(e.what(), HasSubstr("appears twice"));
+}
+
+TEST(ConfigLoader, BadEnumListsTheChoices) {
+    const auto e = error_of(with_line("method: exact", "method: magic"));
+    EXPECT_EQ(e.key(), "detector.isolation.method");
+    EXPECT_THAT(e.what(), HasSubstr("'magic' is not one of: exact, linearised, sign_free"));
+}
+
+TEST(ConfigLoader, PositionsMustIncrease) {
+    const auto e = error_of(with_line("\\{real_m: 32\\.45, equivalent_m: 42\\.0\\}",
+                                      "{real_m: 12.0, equivalent_m: 42.0}"));
+    EXPECT_EQ(e.key(), "pipe.positions[2].real_m");
+    EXPECT_THAT(e.what(), HasSubstr("must increase"));
+}
+
+TEST(ConfigLoader, DuplicateValveName) {
+    const auto e = error_of(with_line("name: V-2", "name: V-1"));
+    EXPECT_EQ(e.key(), "valves[1].name");
+    EXPECT_THAT(e.what(), HasSubstr("configured twice"));
+}
+
+TEST(ConfigLoader, UnreadableFileAndEmptyDocument) {
+    try {
+        (void)load_config("/nonexistent/leakd.yaml");
+        FAIL();
+    } catch (const ConfigError& e) {
+        EXPECT_THAT(e.what(), HasSubstr("/nonexistent/leakd.yaml: cannot open"));
+    }
+    EXPECT_THAT(error_of("").what(), HasSubstr("empty"));
+    EXPECT_THAT(error_of("- 1\n- 2\n").what(), HasSubstr("must be a mapping"));
+}
+
+TEST(ConfigLoader, NonFiniteNumbersAreRefused) {
+    const auto e = error_of(with_line("filter_alpha: 0\\.95", "filter_alpha: .nan"));
+    EXPECT_EQ(e.key(), "detector.filter_alpha");
+    EXPECT_THAT(e.what(), HasSubstr("finite"));
+}
+
+}  // namespace

@@ -1,0 +1,51 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "leakd/common/yaml_reader.hpp"
+
+using leakd::common::ConfigError;
+using leakd::common::Range;
+using leakd::common::YamlMap;
+using testing::HasSubstr;
+
+TEST(YamlReader, TypedValuesAndDefaults) {
+    auto m = YamlMap::load_string("a: 1.5\nb: 7\nc: true\nd: hello\ne: [1, 2.5]\n", "x.yaml");
+    EXPECT_DOUBLE_EQ(m.number("a"), 1.5);
+    EXPECT_EQ(m.integer("b", 0, 10), 7);
+    EXPECT_TRUE(m.boolean("c"));
+    EXPECT_EQ(m.string("d"), "hello");
+    EXPECT_EQ(m.numbers("e"), (std::vector<double>{1, 2.5}));
+    EXPECT_DOUBLE_EQ(m.number("missing", 3.0), 3.0);
+    EXPECT_FALSE(m.optional_number("nothing").has_value());
+    EXPECT_NO_THROW(m.finish());
+}
+
+TEST(YamlReader, IntegerRefusesFractions) {
+    auto m = YamlMap::load_string("n: 2.5\n", "x.yaml");
+    try {
+        (void)m.integer("n", 0, 10);
+        FAIL();
+    } catch (const ConfigError& e) {
+        EXPECT_EQ(e.where().line, 1);
+        EXPECT_EQ(e.where().column, 4);
+        EXPECT_EQ(e.key(), "n");
+    }
+}
+
+TEST(YamlReader, NestedKeyPathsInMessages) {
+    auto m = YamlMap::load_string("outer:\n  inner:\n    x: abc\n", "x.yaml");
+    auto inner = m.map("outer").map("inner");
+    try {
+        (void)inner.number("x", Range::positive());
+        FAIL();
+    } catch (const ConfigError& e) {
+        EXPECT_EQ(e.key(), "outer.inner.x");
+        EXPECT_EQ(e.where().line, 3);
+        EXPECT_THAT(e.what(), HasSubstr("x.yaml:3:8: outer.inner.x: expected a finite number"));
+    }
+}
+
+TEST(YamlReader, NullValueIsMissing) {
+    auto m = YamlMap::load_string("a:\n", "x.yaml");
+    EXPECT_THROW((void)m.number("a"), ConfigError);
+}

@@ -1,0 +1,16 @@
+leakd_add_test(test_core
+  SOURCES
+    test_pipe_parameters.cpp
+    test_moc_observer.cpp
+    test_state_space.cpp
+    test_friction.cpp
+    test_leak_locator.cpp
+    test_detector.cpp
+    test_engine.cpp
+    test_building_blocks.cpp
+  LIBS leakd_core)
+
+# Its own binary: it replaces the global operator new to count allocations.
+leakd_add_test(test_core_allocation SOURCES test_allocation.cpp LIBS leakd_core)
+# g++ 12 cannot see that the replaced operator new pairs with the replaced operator delete.
+target_compile_options(test_core_allocation PRIVATE -Wno-mismatched-new-delete)

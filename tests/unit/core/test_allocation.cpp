@@ -1,0 +1,92 @@
+// step() must not allocate: counted with a replaced global operator new, and with Eigen's
+// EIGEN_RUNTIME_NO_MALLOC guard, through every state (start, monitoring, alarm, isolation,
+// fault, recovery, ack, rearm) and for N = 2 and N = 100.
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+
+#include <Eigen/Core>
+
+#include "core_test_support.hpp"
+#include "leakd/core/engine.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+std::atomic<bool> g_counting{false};
+}  // namespace
+
+void* operator new(std::size_t n) {
+    if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+    if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+    throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+class NoAllocation : public testing::TestWithParam<int> {};
+
+TEST_P(NoAllocation, StepAllocatesNothingInAnyState) {
+    auto cfg = leakd::test::prototype_engine(GetParam());
+    cfg.startup_s = 5.0;
+    cfg.isolation_settle_s = 2.0;
+    cfg.isolation_window = 20;
+    cfg.isolation_shifts = 3;
+    cfg.checks[0].max_step = 1.0;
+    cfg.checks[0].stuck_samples = 1000;
+    leakd::core::Engine engine(cfg);  // allocates here, before counting
+    const double q = leakd::test::dw_flow(cfg.pipe, 0.019, 5.0, 2.0);
+    const double dt = cfg.sample_period_s;
+
+    bool saw[5] = {};
+    g_allocations = 0;
+    g_counting = true;
+    Eigen::internal::set_is_malloc_allowed(false);
+    long k = 0;
+    auto run = [&](double seconds, double dq_in, double dq_out, bool fault) {
+        const long n = std::lround(seconds / dt);
+        for (long i = 0; i < n; ++i, ++k) {
+            // A wobble far below the leak, so that the stuck check sees a live signal.
+            const double w = 1e-9 * std::sin(0.7 * static_cast<double>(k));
+            auto s = leakd::test::steady_sample(k * dt, q + dq_in + w, q + dq_out + w, 5.0, 2.0);
+            if (fault) s.status[2] = leakd::core::ChannelStatus::open_loop;
+            const auto e = engine.step(s);
+            saw[static_cast<int>(e.state)] = true;
+        }
+    };
+    run(35, 0, 0, false);         // STARTING, MONITORING
+    // A leak whose residuals are symmetric, so that adaptation cannot absorb them at any N.
+    run(95, 5e-5, -5e-5, false);  // LEAK, ISOLATED
+    engine.acknowledge();
+    run(6, 5e-5, -5e-5, true);    // FAULT with the alarm kept
+    run(6, 0, 0, false);          // recovery
+    engine.rearm();
+    run(35, 0, 0, false);
+    Eigen::internal::set_is_malloc_allowed(true);
+    g_counting = false;
+
+    EXPECT_EQ(g_allocations.load(), 0) << "step() allocated";
+    for (int s = 0; s < 5; ++s) EXPECT_TRUE(saw[s]) << "state " << s << " not exercised";
+}
+
+INSTANTIATE_TEST_SUITE_P(Reaches, NoAllocation, testing::Values(2, 100));
+
+TEST(NoAllocationSelfCheck, CounterSeesAnAllocation) {
+    // The counter must be able to fail: a vector growth is counted.
+    g_allocations = 0;
+    g_counting = true;
+    auto* v = new std::vector<int>(10);
+    g_counting = false;
+    delete v;
+    EXPECT_GE(g_allocations.load(), 1);
+}
+
+}  // namespace
