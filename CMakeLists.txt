@@ -39,7 +39,12 @@ if(LEAKD_SANITIZE)
 endif()
 
 add_subdirectory(src/core)
+add_subdirectory(src/plant)
 add_subdirectory(src/common)
+add_subdirectory(hal)
+add_subdirectory(src/daemon)
+add_subdirectory(src/ctl)
+add_subdirectory(src/sim)
 
 if(LEAKD_BUILD_TESTS)
   enable_testing()
@@ -47,3 +52,6 @@ if(LEAKD_BUILD_TESTS)
   include(GoogleTest)
   add_subdirectory(tests)
 endif()
+
+# Installation and the .deb (CPack), the unit checks; last, after every program's target.
+add_subdirectory(packaging)

@@ -3,6 +3,8 @@
 add_library(leakd_core
   src/engine.cpp
   src/engine_config.cpp
+  src/leak_free_learner.cpp
+  src/steady_state_isolator.cpp
   src/moc_observer.cpp
   src/names.cpp
   src/pipe_parameters.cpp)

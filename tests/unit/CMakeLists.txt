@@ -13,3 +13,6 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(common)
+add_subdirectory(plant)
+add_subdirectory(hal)
+add_subdirectory(daemon)

@@ -33,6 +33,11 @@ Config load(YamlMap root) {
                                     std::to_string(c.engine.pipe.length_m) + " m");
         }
     }
+    c.daq = load_daq_section(root.optional_map("daq"), c.valves, c.engine.sample_period_s,
+                             c.path);
+    c.daemon = load_daemon_section(root.optional_map("daemon"));
+    c.recording = load_recording_section(root.optional_map("recording"));
+    c.plant = load_plant_section(root.optional_map("plant"), c);
     root.finish();
 
     // Cross-checks of the core (the sampling period against Z/(N·b) above all), located at the
@@ -48,6 +53,10 @@ Config load(YamlMap root) {
 }  // namespace
 
 Config load_config(const std::string& path) { return load(YamlMap::load_file(path)); }
+
+Config load_config(const std::string& path, const std::vector<std::string>& overrides) {
+    return load(YamlMap::load_file(path, overrides));
+}
 
 Config parse_config(const std::string& text, const std::string& name) {
     return load(YamlMap::load_string(text, name));

@@ -41,11 +41,18 @@ void load_detector_section(YamlMap d, core::EngineConfig& e) {
         "method", core::IsolationMethod::exact,
         {{"exact", core::IsolationMethod::exact},
          {"linearised", core::IsolationMethod::linearised},
-         {"sign_free", core::IsolationMethod::sign_free}});
+         {"sign_free", core::IsolationMethod::sign_free},
+         {"steady_state", core::IsolationMethod::steady_state}});
     e.isolation_mu = iso.number("mu", Range::open_unit());
     e.isolation_shifts = static_cast<int>(iso.integer("shifts", 0, 0, 100000));
     e.isolation_settle_s = iso.number("settle_s", Range::non_negative());
     e.isolation_window = static_cast<int>(iso.integer("window_samples", 1, max_samples));
+    if (auto st = iso.optional_map("steady")) {
+        e.steady_max_head_rate_ms = st->number("max_head_rate_ms", e.steady_max_head_rate_ms, Range::positive());
+        e.steady_holdoff_s = st->number("holdoff_s", e.steady_holdoff_s, Range::non_negative());
+        e.steady_batch_s = st->number("batch_s", e.steady_batch_s, Range::positive());
+        st->finish();
+    }
     iso.finish();
 
     YamlMap mag = d.map("magnitude");
@@ -66,6 +73,33 @@ void load_detector_section(YamlMap d, core::EngineConfig& e) {
     e.freeze_window = static_cast<int>(fr.integer("freeze_window_samples", 1, max_samples));
     e.freeze_offset = static_cast<int>(fr.integer("freeze_offset_samples", 0, max_samples));
     fr.finish();
+
+    // Optional: without these sections the engine is the paper's scheme.
+    if (auto l = d.optional_map("learning")) {
+        e.learning = l->boolean("enabled");
+        e.learning_time_constant_s = l->number("time_constant_s", e.learning_time_constant_s, Range::positive());
+        e.learning_delay_s = l->number("delay_s", e.learning_delay_s, Range::non_negative());
+        e.learning_min_s = l->number("min_s", e.learning_min_s, Range::non_negative());
+        e.learning_shape_time_constant_s =
+            l->number("shape_time_constant_s", e.learning_shape_time_constant_s, Range::positive());
+        e.learning_correlation_s = l->number("correlation_s", e.learning_correlation_s, Range::positive());
+        e.learn_flow_offset = l->boolean("flow_offset", e.learn_flow_offset);
+        e.adaptive_threshold = l->boolean("adaptive_threshold", e.adaptive_threshold);
+        e.threshold_floor = l->number("threshold_floor", e.threshold_floor, Range::negative());
+        e.threshold_sigmas = l->number("threshold_sigmas", e.threshold_sigmas, Range::positive());
+        l->finish();
+    }
+    if (auto fl = d.optional_map("friction_law")) {
+        e.friction_law = fl->choice<core::FrictionLaw::Kind>(
+            "model", {{"scalar", core::FrictionLaw::Kind::constant},
+                      {"swamee_jain", core::FrictionLaw::Kind::swamee_jain},
+                      {"power", core::FrictionLaw::Kind::power}});
+        e.friction_law_exponent = fl->number("exponent", e.friction_law_exponent, Range{0.0, 1.0});
+        fl->finish();
+    }
+    if ((e.adaptive_threshold || e.friction_law != core::FrictionLaw::Kind::constant) && !e.learning) {
+        d.fail("learning", "the adaptive threshold and a friction law need learning.enabled: true");
+    }
 
     e.checks = {};
     if (auto checks = d.optional_map("checks")) {

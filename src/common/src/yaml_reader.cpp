@@ -65,13 +65,52 @@ std::string Range::describe() const {
     return "a finite number";
 }
 
-YamlMap YamlMap::load_file(const std::string& path) {
+YamlMap YamlMap::load_file(const std::string& path) { return load_file(path, {}); }
+
+YamlMap YamlMap::load_file(const std::string& path, const std::vector<std::string>& overrides) {
     std::ifstream in(path);
     if (!in) throw ConfigError({path, 0, 0}, "", "cannot open the file");
     std::stringstream text;
     text << in.rdbuf();
     if (in.bad()) throw ConfigError({path, 0, 0}, "", "cannot read the file");
-    return load_string(text.str(), path);
+    YAML::Node root;
+    try {
+        root = YAML::Load(text.str());
+    } catch (const YAML::Exception& e) {
+        auto src = std::make_shared<const YamlSource>(YamlSource{path});
+        throw ConfigError(at(src, e.mark), "", "YAML syntax error: " + e.msg);
+    }
+    for (const std::string& o : overrides) {
+        const auto eq = o.find('=');
+        const std::string key = o.substr(0, eq);
+        const SourceLocation where{path + " (--set " + o + ")", 0, 0};
+        if (eq == std::string::npos || key.empty() || key.front() == '.' || key.back() == '.')
+            throw ConfigError(where, key, "an override is written dotted.key=value");
+        YAML::Node value;
+        try {
+            value = YAML::Load(o.substr(eq + 1));
+        } catch (const YAML::Exception& e) {
+            throw ConfigError(where, key, "YAML syntax error in the value: " + e.msg);
+        }
+        if (!root.IsMap()) root = YAML::Node(YAML::NodeType::Map);
+        YAML::Node node = root;
+        std::size_t from = 0;
+        for (std::size_t dot = key.find('.'); dot != std::string::npos; dot = key.find('.', from)) {
+            const std::string part = key.substr(from, dot - from);
+            YAML::Node child = node[part];
+            if (!child.IsDefined() || child.IsNull()) {
+                node[part] = YAML::Node(YAML::NodeType::Map);
+            } else if (!child.IsMap()) {
+                throw ConfigError(where, key.substr(0, dot), "is not a section, so it has no keys");
+            }
+            // Node assignment would overwrite the referenced value: rebind instead.
+            YAML::Node next = node[part];
+            node.reset(next);
+            from = dot + 1;
+        }
+        node[key.substr(from)] = value;
+    }
+    return from_root(root, path);
 }
 
 YamlMap YamlMap::load_string(const std::string& text, const std::string& name) {

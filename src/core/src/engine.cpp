@@ -20,6 +20,15 @@ Engine::Engine(const EngineConfig& config)
       magnitude_(static_cast<std::size_t>(config.magnitude_window)),
       balance_(static_cast<std::size_t>(config.magnitude_window)),
       positions_(static_cast<std::size_t>(config.isolation_window)),
+      learner_({config.learning_time_constant_s, config.learning_delay_s, config.sample_period_s,
+                config.learning_min_s, config.friction_law, pipe_.diameter_m,
+                pipe_.diameter_m / (pipe_.area_m2 * pipe_.kinematic_viscosity_m2s),
+                config.friction_law_exponent, config.learning_shape_time_constant_s}),
+      steady_({config.pipe.length_m,
+               1.0 / (2.0 * config.pipe.gravity_ms2 * pipe_.diameter_m * pipe_.area_m2 * pipe_.area_m2),
+               config.sample_period_s, config.steady_max_head_rate_ms, config.steady_holdoff_s,
+               config.steady_batch_s}),
+      threshold_(config.threshold),
       startup_samples_(samples_for(config.startup_s, config.sample_period_s)),
       recovery_samples_(samples_for(config.fault_recovery_s, config.sample_period_s)),
       settle_samples_(samples_for(config.isolation_settle_s, config.sample_period_s)) {
@@ -49,14 +58,14 @@ void Engine::restart_after_fault(const Sample& s) {
     filters_[2].reset(s.h_in_m);
     filters_[3].reset(s.h_out_m);
     // The observer restarts from the steady state of this sample (§3), with the friction in use.
-    observer_.initialise_steady(s.h_in_m, s.h_out_m, FrictionLaw::constant_f(friction_in_use()));
+    observer_.initialise_steady(s.h_in_m, s.h_out_m,
+                                frozen_ && use_law_ ? law_ : FrictionLaw::constant_f(friction_in_use()));
 }
 
 Estimate Engine::step(const Sample& s) {
     Estimate e;
     e.t_s = s.t_s;
     e.sample_index = k_++;
-    e.threshold = config_.threshold;
     e.events = pending_events_;
     pending_events_ = 0;
 
@@ -74,6 +83,7 @@ Estimate Engine::step(const Sample& s) {
             state_before_fault_ = state_;
             state_ = EngineState::fault;
             e.events |= event::fault_begin;
+            learner_.flush_delay();  // no leak-free statistics bridge a fault
         }
         fault_mask_ = mask;
         e.q_in_m3s = s.q_in_m3s;
@@ -109,17 +119,28 @@ Estimate Engine::step(const Sample& s) {
             friction_.update(reg, q_in, q_out);  // (26)–(28)
             freezer_.push(friction_.value());
         }
-        observer_.step(h_in, h_out, friction_in_use());
+        step_observer(h_in, h_out);
         const double q_in_hat = observer_.q_in();
         const double q_out_hat = observer_.q_out();
 
         // (14)
         const double r_in = q_in - q_in_hat;
         const double r_out = q_out - q_out_hat;
-        const double phi = detector_.update(r_in, r_out);  // (15)–(16)
+        // The meters' learnt differential offset looks like a leak to (14): remove it, split
+        // evenly, before correlating.
+        const double offset = flow_offset();
+        const double phi = detector_.update(r_in - 0.5 * offset, r_out + 0.5 * offset);  // (15)–(16)
         locator_.update(r_in, r_out, q_in_hat, q_out_hat);  // (19)
-        magnitude_.push(r_in - r_out);                      // (20)
-        balance_.push(q_in - q_out);
+        magnitude_.push(r_in - r_out - offset);             // (20)
+        balance_.push(q_in - q_out - offset);
+        if (state_ == EngineState::monitoring && config_.learning)
+            learner_.add({q_in, q_out, h_in, h_out, friction_.value(), phi});
+        if (config_.adaptive_threshold && !frozen_) {
+            const LearntState l = learner_.state();
+            if (l.valid)
+                threshold_ = std::min(config_.threshold_floor,
+                                      l.phi_mean - config_.threshold_sigmas * l.phi_std);
+        }
 
         const bool deciding = warmup_left_ == 0;
         if (warmup_left_ > 0) --warmup_left_;
@@ -129,7 +150,7 @@ Estimate Engine::step(const Sample& s) {
                 if (warmup_left_ == 0) state_ = EngineState::monitoring;
                 break;
             case EngineState::monitoring:
-                if (phi < config_.threshold) {
+                if (phi < threshold_) {
                     raise_alarm(s.t_s);
                     e.events |= event::alarm;
                 }
@@ -137,7 +158,13 @@ Estimate Engine::step(const Sample& s) {
             case EngineState::leak:
             case EngineState::isolated:
                 if (deciding && k_ > isolate_from_) {
-                    const double z = locator_.position(config_.isolation_method);
+                    double z = 0.0;
+                    if (config_.isolation_method == IsolationMethod::steady_state) {
+                        steady_.add(q_in, q_out, h_in, h_out);
+                        z = steady_.position();
+                    } else {
+                        z = locator_.position(config_.isolation_method);
+                    }
                     e.position_m = z;
                     if (std::isfinite(z)) positions_.push(z);
                     if (state_ == EngineState::leak && positions_.full()) {
@@ -163,6 +190,9 @@ Estimate Engine::step(const Sample& s) {
         e.friction_out = friction_.f_out();
         e.leak_flow_m3s = magnitude_.mean();
         e.leak_flow_balance_m3s = balance_.mean();
+        // The steady segment's mean averages more samples than the window of (20).
+        if (steady_.active() && steady_.segment_samples() >= magnitude_.capacity())
+            e.leak_flow_m3s = steady_.leak_flow();
     }
 
     e.state = state_;
@@ -171,10 +201,21 @@ Estimate Engine::step(const Sample& s) {
     e.acknowledged = acknowledged_;
     e.alarm_t_s = alarm_t_s_;
     e.phi_at_alarm = phi_at_alarm_;
+    e.threshold = threshold_;
+    if (config_.learning) {
+        const LearntState l = learnt();
+        e.flow_offset_m3s = flow_offset();
+        if (l.valid) e.phi_std = l.phi_std;
+    }
     if (positions_.size() > 0) {
-        e.position_mean_m = positions_.mean();
+        // The steady-state estimate is a least-squares mean of its own; the window gives the
+        // spread of the running estimate.
+        e.position_mean_m = config_.isolation_method == IsolationMethod::steady_state
+                                ? steady_.position()
+                                : positions_.mean();
         e.position_std_m = positions_.stddev();
         e.position_real_m = map_.to_real(e.position_mean_m);
+        if (steady_.active()) e.position_ci95_m = steady_.ci95();
     }
     if (e.state != last_reported_) e.events |= event::state_changed;
     last_reported_ = e.state;
@@ -186,12 +227,52 @@ void Engine::raise_alarm(double t_s) {
     acknowledged_ = false;
     alarm_t_s_ = t_s;
     phi_at_alarm_ = detector_.value();
-    friction_frozen_ = freezer_.freeze();  // (29)
-    if (!std::isfinite(friction_frozen_)) friction_frozen_ = friction_.value();
+    learnt_ = learner_.state();
+    const bool learnt = config_.learning && learnt_.valid;
+    // With learning, the friction law fitted to the leak-free data before the leak (the delay
+    // line keeps the leak's onset out), evaluated at the recent flow; without, the paper's
+    // window (29) and a law through that value.
+    if (learnt) {
+        law_ = learnt_.law;
+        friction_frozen_ = law_(learnt_.flow);
+    } else {
+        friction_frozen_ = freezer_.freeze();
+        if (!std::isfinite(friction_frozen_)) friction_frozen_ = friction_.value();
+        law_ = FrictionLaw::anchored(config_.friction_law, friction_frozen_, observer_.q_in(),
+                                     pipe_.diameter_m,
+                                     pipe_.diameter_m / (pipe_.area_m2 * pipe_.kinematic_viscosity_m2s),
+                                     config_.friction_law_exponent);
+    }
     frozen_ = true;
+    use_law_ = config_.friction_law != FrictionLaw::Kind::constant;
+    if (config_.isolation_method == IsolationMethod::steady_state) {
+        // The level's uncertainty: the spread of f̂ over the effective number of independent
+        // samples behind the mean (an exponential window spans about two time constants).
+        double rel = 0.0;
+        if (learnt) {
+            const double span = std::min(learnt_.seconds, 2.0 * config_.learning_time_constant_s);
+            const double n_eff = std::max(1.0, span / std::max(config_.learning_correlation_s, 1e-9));
+            rel = learnt_.law_relative_std / std::sqrt(n_eff);
+        }
+        steady_.start(use_law_ ? law_ : FrictionLaw::constant_f(friction_frozen_), flow_offset(), rel);
+    }
     state_ = EngineState::leak;
     isolate_from_ = k_ + settle_samples_;
     positions_.clear();
+}
+
+void Engine::step_observer(double h_in, double h_out) {
+    if (frozen_ && use_law_) {
+        observer_.step(h_in, h_out, law_);
+    } else {
+        observer_.step(h_in, h_out, friction_in_use());
+    }
+}
+
+double Engine::flow_offset() const {
+    if (!config_.learning || !config_.learn_flow_offset) return 0.0;
+    const LearntState l = learnt();
+    return l.valid ? l.flow_offset : 0.0;
 }
 
 bool Engine::acknowledge() {
@@ -212,6 +293,10 @@ bool Engine::rearm() {
     positions_.clear();
     freezer_.clear();
     detector_.reset();
+    steady_.stop();
+    use_law_ = false;
+    threshold_ = config_.threshold;
+    learner_.flush_delay();
     if (state_ == EngineState::fault) {
         state_before_fault_ = EngineState::starting;
     } else {

@@ -53,6 +53,12 @@ DerivedPipe validate(const EngineConfig& c) {
         fail("detector.friction.f_max", c.friction.f_max, "it must exceed detector.friction.f_min");
     count_at_least(c.freeze_window, 1, "detector.friction.freeze_window_samples");
     count_at_least(c.freeze_offset, 0, "detector.friction.freeze_offset_samples");
+    if (!(c.threshold_floor < 0.0))
+        fail("detector.learning.threshold_floor", c.threshold_floor, "it must be negative");
+    positive(c.learning_time_constant_s, "detector.learning.time_constant_s");
+    non_negative(c.learning_delay_s, "detector.learning.delay_s");
+    positive(c.steady_batch_s, "detector.isolation.steady.batch_s");
+    positive(c.steady_max_head_rate_ms, "detector.isolation.steady.max_head_rate_ms");
     non_negative(c.startup_s, "detector.startup_s");
     non_negative(c.fault_recovery_s, "detector.fault_recovery_s");
     for (std::size_t i = 0; i < channel_count; ++i) {

@@ -61,7 +61,11 @@ TEST(ConfigLoader, ThePrototypeLoads) {
     EXPECT_DOUBLE_EQ(c.engine.friction.zeta, 0.05);
     EXPECT_EQ(c.engine.freeze_window, 170);
     EXPECT_EQ(c.engine.freeze_offset, 127);
-    EXPECT_EQ(c.engine.isolation_method, leakd::core::IsolationMethod::exact);
+    EXPECT_EQ(c.engine.isolation_method, leakd::core::IsolationMethod::steady_state);
+    EXPECT_TRUE(c.engine.learning);
+    EXPECT_TRUE(c.engine.adaptive_threshold);
+    EXPECT_DOUBLE_EQ(c.engine.threshold_floor, -1e-9);
+    EXPECT_EQ(c.engine.friction_law, leakd::core::FrictionLaw::Kind::swamee_jain);
     ASSERT_EQ(c.valves.size(), 3u);
     EXPECT_EQ(c.valves[0].name, "V-1");
     EXPECT_DOUBLE_EQ(c.valves[0].position_m, 20.0);
@@ -130,9 +134,10 @@ TEST(ConfigLoader, DuplicateKeyIsRefused) {
 }
 
 TEST(ConfigLoader, BadEnumListsTheChoices) {
-    const auto e = error_of(with_line("method: exact", "method: magic"));
+    const auto e = error_of(with_line("method: steady_state", "method: magic"));
     EXPECT_EQ(e.key(), "detector.isolation.method");
-    EXPECT_THAT(e.what(), HasSubstr("'magic' is not one of: exact, linearised, sign_free"));
+    EXPECT_THAT(e.what(),
+                HasSubstr("'magic' is not one of: exact, linearised, sign_free, steady_state"));
 }
 
 TEST(ConfigLoader, PositionsMustIncrease) {
@@ -157,6 +162,36 @@ TEST(ConfigLoader, UnreadableFileAndEmptyDocument) {
     }
     EXPECT_THAT(error_of("").what(), HasSubstr("empty"));
     EXPECT_THAT(error_of("- 1\n- 2\n").what(), HasSubstr("must be a mapping"));
+}
+
+TEST(ConfigLoader, ThePaperSchemeIsAConfigurationAway) {
+    const std::string text = with_line("    enabled: true ", "    enabled: false ");
+    auto e = error_of(text);  // an adaptive threshold without learning is refused
+    EXPECT_EQ(e.key(), "detector.learning");
+    EXPECT_THAT(e.what(), HasSubstr("need learning.enabled: true"));
+    const auto c = load_config(std::string(LEAKD_SOURCE_DIR) + "/config/prototype.yaml",
+                               {"detector.learning.enabled=false",
+                                "detector.learning.adaptive_threshold=false",
+                                "detector.friction_law.model=scalar",
+                                "detector.isolation.method=exact"});
+    EXPECT_FALSE(c.engine.learning);
+    EXPECT_EQ(c.engine.isolation_method, leakd::core::IsolationMethod::exact);
+    EXPECT_EQ(c.engine.friction_law, leakd::core::FrictionLaw::Kind::constant);
+}
+
+TEST(ConfigLoader, OverridesAreCheckedLikeTheFile) {
+    const std::string path = std::string(LEAKD_SOURCE_DIR) + "/config/prototype.yaml";
+    try {
+        (void)load_config(path, {"detector.correlation.lambda=2"});
+        FAIL();
+    } catch (const ConfigError& e) {
+        EXPECT_EQ(e.key(), "detector.correlation.lambda");
+        EXPECT_THAT(e.what(), HasSubstr("out of range"));
+    }
+    EXPECT_THROW((void)load_config(path, {"detector.reaches.x=3"}), ConfigError);
+    EXPECT_THROW((void)load_config(path, {"no_equals_sign"}), ConfigError);
+    EXPECT_THROW((void)load_config(path, {"detector.lambda=[1"}), ConfigError);
+    EXPECT_EQ(load_config(path, {"detector.correlation.shifts=4"}).engine.correlation_shifts, 4);
 }
 
 TEST(ConfigLoader, NonFiniteNumbersAreRefused) {

@@ -8,6 +8,7 @@ leakd_add_test(test_core
     test_detector.cpp
     test_engine.cpp
     test_building_blocks.cpp
+    test_learning.cpp
   LIBS leakd_core)
 
 # Its own binary: it replaces the global operator new to count allocations.

@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <tuple>
 #include <cstdlib>
 #include <new>
 
@@ -32,10 +33,20 @@ void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
-class NoAllocation : public testing::TestWithParam<int> {};
+/// (reaches, the improved methods instead of the paper's)
+class NoAllocation : public testing::TestWithParam<std::tuple<int, bool>> {};
 
 TEST_P(NoAllocation, StepAllocatesNothingInAnyState) {
-    auto cfg = leakd::test::prototype_engine(GetParam());
+    auto cfg = leakd::test::prototype_engine(std::get<0>(GetParam()));
+    if (std::get<1>(GetParam())) {
+        cfg.learning = true;
+        cfg.learning_time_constant_s = 5.0;
+        cfg.learning_delay_s = 2.0;
+        cfg.learning_min_s = 5.0;
+        cfg.adaptive_threshold = true;
+        cfg.friction_law = leakd::core::FrictionLaw::Kind::swamee_jain;
+        cfg.isolation_method = leakd::core::IsolationMethod::steady_state;
+    }
     cfg.startup_s = 5.0;
     cfg.isolation_settle_s = 2.0;
     cfg.isolation_window = 20;
@@ -77,7 +88,8 @@ TEST_P(NoAllocation, StepAllocatesNothingInAnyState) {
     for (int s = 0; s < 5; ++s) EXPECT_TRUE(saw[s]) << "state " << s << " not exercised";
 }
 
-INSTANTIATE_TEST_SUITE_P(Reaches, NoAllocation, testing::Values(2, 100));
+INSTANTIATE_TEST_SUITE_P(ReachesAndMethods, NoAllocation,
+                         testing::Combine(testing::Values(2, 100), testing::Bool()));
 
 TEST(NoAllocationSelfCheck, CounterSeesAnAllocation) {
     // The counter must be able to fail: a vector growth is counted.

@@ -2,10 +2,14 @@
 // The whole configuration of leakd, leaksim and the HAL, as plain structs.
 // Each section is loaded by its own reader (src/common/src/*_config.cpp).
 
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "leakd/common/daemon_config.hpp"
+#include "leakd/common/daq_config.hpp"
 #include "leakd/core/engine_config.hpp"
+#include "leakd/plant/plant_config.hpp"
 
 namespace leakd::common {
 
@@ -22,6 +26,12 @@ struct Config {
     std::string path;            ///< where it was loaded from
     core::EngineConfig engine;   ///< sections pipe and detector
     std::vector<ValveConfig> valves;
+    DaqConfig daq;               ///< section daq (hal/)
+    DaemonConfig daemon;         ///< section daemon (leakd)
+    RecordingConfig recording;   ///< section recording (leakd)
+    /// section plant (src/plant): absent in a real board's config; scenario.hpp's
+    /// configured_plant() gives the prototype's plant then.
+    std::optional<plant::PlantConfig> plant;
 
     [[nodiscard]] const ValveConfig* valve(const std::string& name) const {
         for (const auto& v : valves)
@@ -34,6 +44,8 @@ struct Config {
 /// key for a syntax error, an unknown key, a wrong type, a missing or out-of-range value, and
 /// for the cross-checks of the core (sampling period against Z/(N·b), ...).
 Config load_config(const std::string& path);
+/// The same with "dotted.key=value" overrides applied first (leaksim --set).
+Config load_config(const std::string& path, const std::vector<std::string>& overrides);
 /// The same from text; `name` stands for the file in messages.
 Config parse_config(const std::string& text, const std::string& name);
 

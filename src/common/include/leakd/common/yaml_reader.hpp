@@ -48,6 +48,10 @@ public:
     /// Loads a file. Throws ConfigError for an unreadable file or a YAML syntax error, and
     /// when the document is not a mapping.
     static YamlMap load_file(const std::string& path);
+    /// Loads a file and applies overrides "dotted.key=value" (a YAML value: a number, a word,
+    /// a flow list or mapping) before anything is read, as if the file said so. A bad override
+    /// is a ConfigError naming it.
+    static YamlMap load_file(const std::string& path, const std::vector<std::string>& overrides);
     /// Parses text (tests, fuzzing); `name` stands for the file name in messages.
     static YamlMap load_string(const std::string& text, const std::string& name);
 

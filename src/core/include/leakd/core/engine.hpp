@@ -12,12 +12,14 @@
 #include "leakd/core/estimate.hpp"
 #include "leakd/core/fading_filter.hpp"
 #include "leakd/core/friction_estimator.hpp"
+#include "leakd/core/leak_free_learner.hpp"
 #include "leakd/core/leak_locator.hpp"
 #include "leakd/core/moc_observer.hpp"
 #include "leakd/core/position_map.hpp"
 #include "leakd/core/running_window.hpp"
 #include "leakd/core/sample.hpp"
 #include "leakd/core/signal_validator.hpp"
+#include "leakd/core/steady_state_isolator.hpp"
 
 namespace leakd::core {
 
@@ -42,12 +44,18 @@ public:
     [[nodiscard]] const PositionMap& position_map() const { return map_; }
     [[nodiscard]] const MocObserver& observer() const { return observer_; }
     [[nodiscard]] std::uint64_t samples() const { return k_; }
+    /// What the learner holds now (or held at the alarm, once frozen).
+    [[nodiscard]] LearntState learnt() const { return frozen_ ? learnt_ : learner_.state(); }
+    /// The friction law in use after the alarm.
+    [[nodiscard]] const FrictionLaw& frozen_law() const { return law_; }
 
 private:
     void start(const Sample& s);
     void restart_after_fault(const Sample& s);
     void raise_alarm(double t_s);
     double friction_in_use() const { return frozen_ ? friction_frozen_ : friction_.value(); }
+    void step_observer(double h_in, double h_out);
+    [[nodiscard]] double flow_offset() const;
     static std::uint64_t samples_for(double seconds, double period);
 
     EngineConfig config_;
@@ -61,6 +69,12 @@ private:
     CrossCorrelationDetector detector_;
     LeakLocator locator_;
     RunningWindow magnitude_, balance_, positions_;
+    LeakFreeLearner learner_;
+    LearntState learnt_;         ///< frozen at the alarm
+    SteadyStateIsolator steady_;
+    FrictionLaw law_;            ///< after the alarm
+    bool use_law_ = false;       ///< the observer follows law_ per reach after the alarm
+    double threshold_ = 0.0;     ///< a, adaptive or configured
 
     std::uint64_t startup_samples_, recovery_samples_, settle_samples_;
 

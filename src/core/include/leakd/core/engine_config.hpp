@@ -6,6 +6,7 @@
 
 #include "leakd/core/friction_estimator.hpp"
 #include "leakd/core/friction_law.hpp"
+#include "leakd/core/leak_free_learner.hpp"
 #include "leakd/core/leak_locator.hpp"
 #include "leakd/core/pipe_parameters.hpp"
 #include "leakd/core/position_map.hpp"
@@ -34,6 +35,10 @@ struct EngineConfig {
     int isolation_shifts = 0;        ///< autocorrelation shifts averaged in (18)
     double isolation_settle_s = 60;  ///< wait after the alarm before estimating
     int isolation_window = 300;      ///< samples of the mean/spread window; full = ISOLATED
+    // steady_state isolation: transients and the hold-off after them are left out
+    double steady_max_head_rate_ms = 0.02;
+    double steady_holdoff_s = 15.0;
+    double steady_batch_s = 10.0;
 
     // magnitude (20)
     int magnitude_window = 200;  ///< n_w
@@ -45,6 +50,25 @@ struct EngineConfig {
     FrictionEstimatorParams friction;   ///< ζ, guards
     int freeze_window = 170;            ///< W
     int freeze_offset = 127;            ///< ω0
+
+    // learning while leak-free (docs/algorithm.md, "Learning"); frozen at the alarm
+    bool learning = false;
+    double learning_time_constant_s = 120.0;
+    double learning_delay_s = 60.0;     ///< data reaches the statistics this much later
+    double learning_min_s = 60.0;       ///< they are used after this much leak-free data
+    double learning_shape_time_constant_s = 60.0;  ///< the recent operating point, for the law's shape
+    double learning_correlation_s = 30.0;  ///< correlation time of f̂, for f̄'s uncertainty
+    bool learn_flow_offset = true;      ///< remove the meters' differential offset
+    /// a = min(threshold_floor, mean(Φ) − k·std(Φ)) once the learner has a time constant of
+    /// data (`threshold` until then): guideline 1 on line, never more sensitive than the floor.
+    bool adaptive_threshold = false;
+    double threshold_floor = -1e-9;
+    double threshold_sigmas = 20.0;     ///< k
+
+    /// The friction after the alarm: constant = the paper's one frozen factor; swamee_jain or
+    /// power = a law through the learnt (Q̄, f̄), evaluated per reach with its own flow.
+    FrictionLaw::Kind friction_law = FrictionLaw::Kind::constant;
+    double friction_law_exponent = 0.2;  ///< n of the power law
 
     // states
     double startup_s = 60.0;         ///< STARTING: observer and filters warm up, no alarm

@@ -56,8 +56,11 @@ struct Estimate {
     double position_mean_m = none;  ///< mean over the isolation window
     double position_std_m = none;
     double position_real_m = none;  ///< position_mean_m on the real pipe
+    double position_ci95_m = none;  ///< steady_state isolation: 95 % half-width
     double leak_flow_m3s = none;          ///< (20)
     double leak_flow_balance_m3s = none;  ///< window mean of Qin − Qout
+    double flow_offset_m3s = none;  ///< learnt differential offset of the meters (frozen)
+    double phi_std = none;          ///< learnt spread of Φ in leak-free operation
     std::array<ChannelStatus, channel_count> status{};
     std::uint8_t fault_mask = 0;  ///< bit i: channel i failed
 };

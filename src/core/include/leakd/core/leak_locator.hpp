@@ -14,6 +14,7 @@ enum class IsolationMethod {
     exact,       ///< (17) with the autocorrelations of (18)–(19)
     linearised,  ///< z_L = Z·(−r_out)/(r_in − r_out)
     sign_free,   ///< z_L = Z·√Φ_out/(√Φ_in + √Φ_out)
+    steady_state,  ///< the steady-state equations with a friction law (SteadyStateIsolator)
 };
 
 /// Smoothed residual statistics for isolation; updated every sample, evaluated on demand.
@@ -79,6 +80,8 @@ public:
                 const double den = r_in_bar_ - r_out_bar_;
                 return den != 0.0 ? length_m_ * (-r_out_bar_) / den : nan;
             }
+            case IsolationMethod::steady_state:
+                return nan;  // not this class's: SteadyStateIsolator
             case IsolationMethod::sign_free: {
                 const double a = std::sqrt(std::max(big_phi_in(), 0.0));
                 const double b = std::sqrt(std::max(big_phi_out(), 0.0));

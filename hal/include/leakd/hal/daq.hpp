@@ -1,0 +1,103 @@
+#pragma once
+// The DAQ board behind an interface with a lifecycle like ros2_control's hardware components:
+//   configure → activate → { read → write }* → deactivate
+// configure() may allocate, open files and throw; read() and write() are the real-time path:
+// noexcept, no allocation, no lock, no logging, no system call but the driver's own I/O.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+namespace leakd::hal {
+
+/// Inputs are the four measured signals, in leakd::core::Channel order (q_in, q_out, h_in, h_out).
+inline constexpr std::size_t input_count = 4;
+/// Analog outputs (valve drives); the PCI-6014 has 2, comedi_test 8.
+inline constexpr std::size_t max_outputs = 8;
+
+/// One read: per signal, the board's raw counts and the volts its calibrated converter gives.
+struct InputFrame {
+    std::array<std::int32_t, input_count> counts{};
+    std::array<double, input_count> volts{};
+    /// Set by drivers that deliver engineering values directly (replay of a recording):
+    /// `values` then holds SI values and counts/volts are not used.
+    bool engineering = false;
+    std::array<double, input_count> values{};
+    /// The sample's own time when the driver knows it (replay); NaN otherwise.
+    double t_s = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// One write: volts per configured output, in the order of the configured outputs.
+struct OutputFrame {
+    std::size_t count = 0;
+    std::array<double, max_outputs> volts{};
+};
+
+enum class IoStatus : std::uint8_t {
+    ok = 0,
+    failed,       ///< this cycle's transfer failed; the next one may succeed
+    device_lost,  ///< the device is gone (unplugged, driver unloaded): reopen() is needed
+    bad_input,    ///< replay: the recording is corrupt at last_error()'s line and column; stop
+};
+
+/// Transfer statistics since configure(), read outside the real-time path (status).
+struct DaqCounters {
+    std::uint64_t reads = 0;          ///< read() calls
+    std::uint64_t read_failures = 0;  ///< cycles whose read failed after the retries
+    std::uint64_t read_retries = 0;   ///< failed attempts retried within a cycle
+    std::uint64_t writes = 0;
+    std::uint64_t write_failures = 0;
+    std::uint64_t reopens = 0;  ///< successful reopen() calls
+};
+
+struct IoResult {
+    IoStatus status = IoStatus::ok;
+    int error = 0;  ///< driver error number (errno or comedi_errno), 0 when ok
+    [[nodiscard]] bool ok() const { return status == IoStatus::ok; }
+};
+
+/// Thrown by configure()/activate()/reopen(): the message names the device, subdevice,
+/// channel or range at fault.
+class DaqError : public std::runtime_error {
+  public:
+    using std::runtime_error::runtime_error;
+};
+
+class Daq {
+  public:
+    virtual ~Daq() = default;
+
+    /// "comedi", "sim", "replay".
+    [[nodiscard]] virtual std::string_view driver() const noexcept = 0;
+
+    /// Opens the device, finds subdevices and ranges, builds the per-cycle instruction lists.
+    virtual void configure() = 0;
+    /// Writes the safe outputs; from here on read()/write() may be called.
+    virtual void activate(const OutputFrame& safe) = 0;
+    /// Writes the safe outputs (best effort) and releases the device. Never throws.
+    virtual void deactivate(const OutputFrame& safe) noexcept = 0;
+
+    /// Real-time path.
+    virtual IoResult read(InputFrame& in) noexcept = 0;
+    virtual IoResult write(const OutputFrame& out) noexcept = 0;
+
+    /// After device_lost: closes and configures again. Not real-time (the supervisor calls it,
+    /// or the loop between cycles when the config allows). False while the device is absent.
+    virtual bool reopen() = 0;
+
+    /// Text of the last error (e.g. comedi_strerror), from a buffer the driver owns: readable
+    /// from outside the real-time path without allocating in it.
+    [[nodiscard]] virtual std::string last_error() const = 0;
+
+    /// Replay only: true when the recording has no more samples.
+    [[nodiscard]] virtual bool exhausted() const noexcept { return false; }
+
+    /// Transfer statistics (zero for drivers that do not count).
+    [[nodiscard]] virtual DaqCounters counters() const noexcept { return {}; }
+};
+
+}  // namespace leakd::hal

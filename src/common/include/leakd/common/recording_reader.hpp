@@ -1,0 +1,83 @@
+#pragma once
+// Streaming reader of the replay/recording CSV of CONTRACTS.md §1: one header line, the
+// required columns t_s,q_in_m3s,q_out_m3s,h_in_m,h_out_m by name in any order (others are
+// ignored), strictly increasing time, the period checked against the configured Δt within
+// 1 %. One row at a time into fixed buffers: a day of samples is never held in memory, and
+// next() allocates nothing.
+//
+// Bad input throws RecordingError (a ConfigError) naming the file, line and column.
+
+#include <array>
+#include <cstddef>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "leakd/common/config_error.hpp"
+
+namespace leakd::common {
+
+/// A recording's content error; line and column are 1-based, the key is the column's name.
+class RecordingError : public ConfigError {
+  public:
+    using ConfigError::ConfigError;
+};
+
+/// One sample of the recording (SI units).
+struct RecordingRow {
+    std::size_t line = 0;  ///< its line in the file
+    double t_s = 0.0;
+    double q_in_m3s = 0.0;
+    double q_out_m3s = 0.0;
+    double h_in_m = 0.0;
+    double h_out_m = 0.0;
+};
+
+class RecordingReader {
+  public:
+    /// The required columns, in the order of RecordingRow.
+    static constexpr std::array<const char*, 5> required = {"t_s", "q_in_m3s", "q_out_m3s",
+                                                            "h_in_m", "h_out_m"};
+    /// Rows read ahead at open to measure the period (intervals = lookahead − 1).
+    static constexpr std::size_t lookahead = 11;
+    /// Longest line accepted (a recording line is well below 4 KiB).
+    static constexpr std::size_t max_line = 1 << 20;
+    /// Allowed relative difference between the file's period and the configured Δt.
+    static constexpr double period_tolerance = 0.01;
+
+    /// Opens `path`, reads the header and the first rows, and checks the period against
+    /// `expected_period_s` (CONTRACTS.md §1). Throws RecordingError.
+    RecordingReader(const std::string& path, double expected_period_s);
+
+    /// The next row; false at the end of the file. Throws RecordingError for a bad row.
+    bool next(RecordingRow& row);
+
+    /// The period measured from the first rows (the expected one for a single-row file).
+    [[nodiscard]] double period_s() const { return period_s_; }
+    [[nodiscard]] const std::string& path() const { return path_; }
+    /// Rows delivered so far.
+    [[nodiscard]] std::size_t rows() const { return delivered_; }
+
+  private:
+    bool read_line();
+    bool parse_row(RecordingRow& row);
+    [[noreturn]] void fail(std::size_t line, std::size_t column, const std::string& key,
+                           const std::string& message) const;
+
+    std::string path_;
+    std::ifstream in_;
+    std::vector<char> buf_;  ///< the current line (max_line), reused
+    std::size_t len_ = 0;
+    std::size_t line_ = 0;
+    std::size_t columns_ = 0;             ///< cells in the header
+    std::array<std::size_t, 5> index_{};  ///< header position of each required column
+    std::array<std::size_t, 5> order_{};  ///< required columns sorted by position
+    std::array<RecordingRow, lookahead> ahead_{};
+    std::size_t ahead_count_ = 0, ahead_next_ = 0;
+    double last_t_ = 0.0;
+    bool have_last_ = false;
+    double period_s_ = 0.0;
+    std::size_t delivered_ = 0;
+};
+
+}  // namespace leakd::common

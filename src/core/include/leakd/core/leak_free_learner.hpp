@@ -1,0 +1,116 @@
+#pragma once
+// What the engine learns while MONITORING a leak-free pipe, as commercial systems do, and
+// freezes at the alarm together with the friction (docs/algorithm.md, "Learning"):
+//   - the differential offset between the two flow meters, δ = E[Qin − Qout];
+//   - the friction at the operating point, f̄ = E[f̂], and the flow there, Q̄, which anchor a
+//     friction law f(Q) that follows the flow after the alarm;
+//   - the level and spread of Φ, for a threshold that follows tuning guideline 1 on line.
+// The statistics are exponentially weighted with a time constant, and fed through a delay line,
+// so that at the alarm they describe the pipe as it was `delay` before it: a leak is detected
+// some time after it starts, and the data of that time must not be learnt as leak-free.
+// Allocation-free after construction.
+
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+#include "leakd/core/friction_law.hpp"
+
+namespace leakd::core {
+
+struct LearnerParams {
+    double time_constant_s = 120.0;  ///< of the exponentially weighted statistics
+    double delay_s = 60.0;           ///< data reaches the statistics this much later
+    double sample_period_s = 0.118;
+    double min_s = 60.0;             ///< the statistics are valid after this much data
+    // The friction law fitted to the leak-free data: its shape (Swamee–Jain through the
+    // recent operating point, or Re^−n), and its level, the exponentially weighted mean of
+    // f̂(k)/shape(Q(k)) — each sample normalised by the shape at its own flow, so that data
+    // from several operating points agree instead of blending.
+    FrictionLaw::Kind law = FrictionLaw::Kind::constant;
+    double diameter_m = 0.0;
+    double reynolds_per_flow = 0.0;      ///< D/(A·ν)
+    double exponent = 0.2;               ///< power law's n
+    double shape_time_constant_s = 60.0;  ///< data behind the shape, chosen once
+};
+
+/// One sample as the learner sees it.
+struct LearnerInput {
+    double q_in = 0.0, q_out = 0.0;  ///< filtered flows
+    double h_in = 0.0, h_out = 0.0;  ///< filtered heads
+    double friction = 0.0;           ///< f̂(k)
+    double phi = 0.0;                ///< Φ(k)
+};
+
+/// Exponentially weighted mean and variance (West's update).
+class EwStat {
+public:
+    void add(double x, double w) {
+        if (n_ == 0) {
+            mean_ = x;
+            var_ = 0.0;
+        } else {
+            const double d = x - mean_;
+            mean_ += w * d;
+            var_ = (1.0 - w) * (var_ + w * d * d);
+        }
+        ++n_;
+    }
+    void clear() { n_ = 0, mean_ = var_ = 0.0; }
+    [[nodiscard]] double mean() const { return mean_; }
+    [[nodiscard]] double stddev() const { return std::sqrt(std::max(var_, 0.0)); }
+    [[nodiscard]] std::size_t count() const { return n_; }
+
+private:
+    std::size_t n_ = 0;
+    double mean_ = 0.0, var_ = 0.0;
+};
+
+/// The learnt values, as frozen at the alarm.
+struct LearntState {
+    bool valid = false;          ///< enough leak-free data (LearnerParams::min_s) has been seen
+    double flow_offset = 0.0;    ///< δ = E[Qin − Qout], m³/s
+    double friction = 0.0;       ///< f̄
+    double friction_std = 0.0;   ///< spread of f̂ (not of its mean)
+    double flow = 0.0;           ///< Q̄ = E[(Qin + Qout)/2], recent (shape time constant)
+    FrictionLaw law;             ///< f(Q) fitted to the leak-free data
+    double law_relative_std = 0.0;  ///< spread of the normalised samples behind its level
+    double head_drop = 0.0;      ///< E[Hin − Hout]
+    double phi_mean = 0.0;
+    double phi_std = 0.0;
+    double seconds = 0.0;        ///< leak-free time behind the statistics
+};
+
+class LeakFreeLearner {
+public:
+    explicit LeakFreeLearner(const LearnerParams& p);
+
+    /// Feeds a leak-free (MONITORING) sample; it reaches the statistics after the delay.
+    void add(const LearnerInput& in);
+    /// Forgets the delay line only (a fault or a transient the data must not bridge).
+    void flush_delay();
+    /// Forgets everything (rearm).
+    void clear();
+
+    /// The statistics now (they lag the data by the delay).
+    [[nodiscard]] LearntState state() const;
+
+private:
+    LearnerParams p_;
+    double weight_;
+    std::size_t delay_samples_;
+    std::vector<LearnerInput> line_;
+    std::size_t head_ = 0, filled_ = 0;
+    [[nodiscard]] FrictionLaw shape() const;
+
+    EwStat offset_, friction_, flow_, drop_, phi_;
+    EwStat recent_friction_, recent_flow_;  ///< short window: the shape's operating point
+    EwStat level_;                          ///< f̂/shape(Q)
+    double recent_weight_;
+    FrictionLaw shape_;                     ///< absolute shape, fixed once chosen
+    std::size_t shape_after_;
+    bool shape_chosen_ = false;
+    std::size_t learnt_ = 0;
+};
+
+}  // namespace leakd::core

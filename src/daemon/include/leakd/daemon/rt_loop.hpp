@@ -1,0 +1,129 @@
+#pragma once
+// The real-time loop of ARCHITECTURE.md, one cycle:
+//   sleep to the absolute deadline → daq.read → convert (NAMUR) → engine.step → apply pending
+//   commands (valve set points, ack, rearm) → daq.write → push a snapshot → histograms,
+//   heartbeat.
+// Nothing on that path allocates, locks, logs or makes a system call but the DAQ's, the sleep
+// and the clock read (vDSO): tests/unit/daemon/test_rt_allocation.cpp and
+// test_rt_syscalls.cpp prove it. Everything here is built before the loop starts.
+//
+// The supervisor is the single producer of commands and the single consumer of snapshots and
+// results; the loop is the other end of each queue.
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+
+#include <boost/lockfree/spsc_queue.hpp>
+
+#include "leakd/common/config.hpp"
+#include "leakd/core/engine.hpp"
+#include "leakd/daemon/cycle_clock.hpp"
+#include "leakd/daemon/latency_histogram.hpp"
+#include "leakd/daemon/rt_command.hpp"
+#include "leakd/daemon/snapshot.hpp"
+#include "leakd/daemon/valve_control.hpp"
+#include "leakd/hal/daq.hpp"
+#include "leakd/hal/input_conversion.hpp"
+#include "leakd/hal/valve_outputs.hpp"
+
+namespace leakd::daemon {
+
+struct RtLoopOptions {
+    bool simulated_clock = false;
+    double time_scale = 1.0;         ///< real clock: the loop runs this many times faster
+    std::size_t ring_capacity = 8192;  ///< snapshots in flight to the supervisor
+    std::size_t command_capacity = 64;
+};
+
+class RtLoop {
+public:
+    /// Builds the engine, the conversions and the queues; the DAQ must be configured and
+    /// active. Throws (ParameterError, DaqError) on a configuration the engine refuses.
+    RtLoop(const common::Config& config, hal::Daq& daq, RtLoopOptions options);
+    RtLoop(const RtLoop&) = delete;
+    RtLoop& operator=(const RtLoop&) = delete;
+
+    // ---- real-time thread ----
+    /// Runs cycles until stop() (or the end of a replay); on return the outputs are safe.
+    void run() noexcept;
+    /// Takes the first deadline (run() does it; tests that drive cycles call it).
+    void begin() noexcept { clock_.start(); }
+    /// One cycle, sleep included. Returns false when the loop must end (end of input).
+    bool cycle() noexcept;
+
+    // ---- supervisor thread ----
+    /// Ends the loop after its current cycle (the supervisor keeps draining until finished()).
+    void stop() noexcept { stop_.store(true, std::memory_order_release); }
+    /// Ends it without anyone draining the ring any more (error paths, destruction).
+    void abandon() noexcept {
+        abandoned_.store(true, std::memory_order_release);
+        stop();
+    }
+    /// False when the queue is full (the supervisor keeps at most `command_capacity` in
+    /// flight, so this does not happen in practice).
+    bool post(const RtCommand& c) noexcept { return commands_.push(c); }
+    bool pop_result(RtResult& r) noexcept { return results_.pop(r); }
+    bool pop_snapshot(Snapshot& s) noexcept { return ring_.pop(s); }
+    [[nodiscard]] std::uint64_t heartbeat() const noexcept {
+        return heartbeat_.load(std::memory_order_acquire);
+    }
+    [[nodiscard]] bool finished() const noexcept { return finished_.load(std::memory_order_acquire); }
+    /// The DAQ is parked: the loop no longer touches it; the supervisor may reopen it and
+    /// then call unpark().
+    [[nodiscard]] bool daq_parked() const noexcept { return parked_.load(std::memory_order_acquire); }
+    void unpark() noexcept { parked_.store(false, std::memory_order_release); }
+
+    [[nodiscard]] const LatencyHistogram& wake_latency() const noexcept { return wake_hist_; }
+    [[nodiscard]] const LatencyHistogram& cycle_time() const noexcept { return cycle_hist_; }
+    [[nodiscard]] const hal::ValveOutputs& outputs() const noexcept { return outputs_; }
+    [[nodiscard]] const core::Engine& engine_for_setup() const noexcept { return engine_; }
+    [[nodiscard]] std::size_t command_capacity() const noexcept { return options_.command_capacity; }
+    [[nodiscard]] double period_s() const noexcept { return period_s_; }
+    [[nodiscard]] const RtLoopOptions& options() const noexcept { return options_; }
+
+private:
+    void read_inputs(Snapshot& s) noexcept;
+    void apply_commands(Snapshot& s) noexcept;
+    void write_outputs(Snapshot& s) noexcept;
+    void publish(const Snapshot& s) noexcept;
+    void enter_safe(SafeReason why) noexcept;
+
+    hal::Daq& daq_;
+    RtLoopOptions options_;
+    double period_s_;
+    core::Engine engine_;
+    hal::InputConversion conversion_;
+    hal::ValveOutputs outputs_;
+    ValveControl valves_;
+    CycleClock clock_;
+    LatencyHistogram wake_hist_, cycle_hist_;
+
+    boost::lockfree::spsc_queue<Snapshot> ring_;
+    boost::lockfree::spsc_queue<RtCommand> commands_;
+    boost::lockfree::spsc_queue<RtResult> results_;
+
+    std::atomic<bool> stop_{false};
+    std::atomic<bool> abandoned_{false};
+    std::atomic<bool> finished_{false};
+    std::atomic<bool> parked_{false};
+    std::atomic<std::uint64_t> heartbeat_{0};
+
+    // Loop state (real-time thread only).
+    int max_failures_;
+    int max_misses_;
+    std::uint64_t period_index_ = 0;
+    int consecutive_failures_ = 0;
+    int consecutive_misses_ = 0;
+    SafeReason safe_ = SafeReason::none;
+    bool input_error_ = false;
+    std::uint32_t skipped_ = 0;
+    std::int64_t last_cycle_ns_ = 0;
+    std::uint64_t misses_total_ = 0, skipped_total_ = 0, failures_total_ = 0, dropped_total_ = 0;
+    hal::InputFrame in_frame_;
+    hal::ConvertedInput converted_;
+    hal::OutputFrame out_frame_;
+    Snapshot snap_;
+};
+
+}  // namespace leakd::daemon

@@ -1,0 +1,8 @@
+// leakd: the real-time leak detection daemon (ARCHITECTURE.md, CONTRACTS.md §4).
+
+#include "leakd/daemon/daemon.hpp"
+#include "leakd/daemon/daq_factory.hpp"
+
+int main(int argc, char** argv) {
+    return leakd::daemon::leakd_main(argc, argv, leakd::daemon::make_daq);
+}

@@ -1,0 +1,72 @@
+#pragma once
+// The summary of a `leaksim run` or `replay` (CONTRACTS.md §2): printed as one JSON object on
+// the last line of standard output, and scored against the plant's truth for `run`.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "leakd/core/estimate.hpp"
+
+namespace leakd::sim {
+
+/// What the plant produced, for scoring.
+struct LeakTruthSummary {
+    double leak_start_s = 0.0;
+    double position_m = 0.0;     ///< the node the plant used
+    double leak_flow_m3s = 0.0;  ///< the leak's flow at the end of the run
+};
+
+struct RunSummary {
+    std::vector<double> alarm_times_s;
+    std::optional<double> position_m;       ///< window mean, when a leak was isolated
+    std::optional<double> position_std_m;
+    std::optional<double> position_real_m;
+    std::optional<double> leak_flow_m3s;
+    std::optional<double> friction_frozen;
+    core::EngineState final_state = core::EngineState::starting;
+    long samples = 0;
+    double wall_s = 0.0;
+
+    // run only (present in the JSON once score() ran)
+    bool scored = false;
+    std::optional<LeakTruthSummary> truth;
+    int false_alarms = 0;
+    std::optional<double> detection_delay_s;
+    std::optional<double> position_error_m;
+    std::optional<double> leak_flow_error_pct;
+
+    // extensions (docs/leaksim.md)
+    std::optional<double> phi_min;           ///< lowest Φ while MONITORING
+    std::vector<std::string> faults;         ///< "t_s channel kind" of each fault begin
+
+    [[nodiscard]] std::optional<double> first_alarm_s() const {
+        if (alarm_times_s.empty()) return std::nullopt;
+        return alarm_times_s.front();
+    }
+};
+
+/// Collects the summary from the engine's estimates, one call per sample.
+class SummaryCollector {
+public:
+    void add(const core::Estimate& e);
+    /// Final values from the last estimate.
+    [[nodiscard]] RunSummary finish(double wall_s) const;
+
+private:
+    RunSummary s_;
+    core::Estimate last_{};
+    bool any_ = false;
+};
+
+/// Fills the scored fields of CONTRACTS.md §2 from the truth: detection delay (first alarm at
+/// or after the leak start), position error (estimate − truth), leak-flow error (%), false
+/// alarms (alarms before the first leak started; all of them when there is no leak).
+void score(RunSummary& s, const std::optional<LeakTruthSummary>& truth);
+
+/// The summary as the JSON object of CONTRACTS.md §2 (nulls for what is absent).
+nlohmann::json to_json(const RunSummary& s);
+
+}  // namespace leakd::sim

@@ -1,0 +1,271 @@
+// leaksim: the offline tool (CONTRACTS.md §2): run a scenario against the simulated plant,
+// replay a recording, sweep many leaks, tune the threshold, run the plant alone.
+// Exit codes: 0 the run completed (whatever it found); 2 bad arguments or input.
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "leakd/common/config.hpp"
+#include "leakd/common/config_error.hpp"
+#include "leakd/common/scenario.hpp"
+#include "leakd/hal/daq.hpp"
+#include "leakd/plant/plant.hpp"
+#include "leakd/sim/scenario_run.hpp"
+#include "leakd/sim/sweep.hpp"
+#include "leakd/sim/threshold_tuning.hpp"
+
+namespace {
+
+using namespace leakd;
+
+/// --set dotted.key=value overrides of the configuration (all subcommands).
+std::vector<std::string> g_overrides;
+
+/// A progress line on stderr, only when it is a terminal.
+class Progress {
+public:
+    explicit Progress(std::string what) : what_(std::move(what)), tty_(isatty(STDERR_FILENO) == 1) {}
+    void show(double fraction, const std::string& extra = {}) {
+        if (!tty_) return;
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+        const double eta = fraction > 0 ? elapsed * (1 - fraction) / fraction : 0;
+        std::fprintf(stderr, "\r%s %5.1f %% %s eta %4.0f s   ", what_.c_str(), 100 * fraction,
+                     extra.c_str(), eta);
+        std::fflush(stderr);
+        shown_ = true;
+    }
+    ~Progress() {
+        if (shown_) std::fprintf(stderr, "\r%*s\r", 79, "");
+    }
+
+private:
+    std::string what_;
+    bool tty_;
+    bool shown_ = false;
+    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+void print_last_line(const nlohmann::json& j) { std::cout << j.dump() << std::endl; }
+
+int cmd_run(const std::string& config_path, const std::string& scenario_path,
+            std::optional<std::uint64_t> seed, const std::string& record, const std::string& events) {
+    const common::Config config = common::load_config(config_path, g_overrides);
+    plant::Scenario scenario = common::load_scenario(scenario_path, config);
+    if (seed) scenario.seed = *seed;
+    Progress progress("leaksim run");
+    sim::RunOptions o;
+    o.record_path = record;
+    o.events_path = events;
+    o.progress = [&](double f) { progress.show(f); };
+    const sim::RunSummary s = sim::run_scenario(config, scenario, o);
+    print_last_line(sim::to_json(s));
+    return 0;
+}
+
+int cmd_replay(const std::string& config_path, const std::string& input, const std::string& record,
+               const std::string& events) {
+    const common::Config config = common::load_config(config_path, g_overrides);
+    sim::RunOptions o;
+    o.record_path = record;
+    o.events_path = events;
+    const sim::RunSummary s = sim::run_replay(config, input, o);
+    print_last_line(sim::to_json(s));
+    return 0;
+}
+
+int cmd_sweep(const std::string& config_path, const std::string& scenario_path, int seeds,
+              const std::string& positions, const std::string& leaks, int jobs,
+              const std::string& markdown) {
+    const common::Config config = common::load_config(config_path, g_overrides);
+    const plant::Scenario scenario = common::load_scenario(scenario_path, config);
+    sim::SweepOptions o;
+    o.seeds = seeds;
+    if (!positions.empty()) o.positions = sim::parse_positions(positions);
+    if (!leaks.empty()) o.leaks = sim::parse_leak_sizes(leaks);
+    o.jobs = jobs;
+    Progress progress("leaksim sweep");
+    o.on_case = [&](const sim::CaseResult& r, std::size_t done, std::size_t total) {
+        std::cout << sim::case_json(r).dump() << std::endl;
+        progress.show(static_cast<double>(done) / static_cast<double>(total),
+                      std::to_string(done) + "/" + std::to_string(total));
+    };
+    const auto cases = sim::sweep_cases(config, scenario, o);
+    const auto results = sim::run_sweep(config, scenario, cases, o);
+    const nlohmann::json agg = sim::aggregate(results);
+    const std::string table = sim::markdown_table(agg);
+    std::cerr << "\n" << table;
+    if (!markdown.empty()) {
+        std::ofstream md(markdown);
+        md << table;
+        if (!md) throw std::runtime_error(markdown + ": cannot write the table");
+    }
+    print_last_line(agg);
+    return 0;
+}
+
+int cmd_tune(const std::string& config_path, const std::string& scenario_path,
+             const std::string& input, double sigmas, double margin) {
+    common::Config config = common::load_config(config_path, g_overrides);
+    const double configured = config.engine.threshold;
+    // No alarm may end MONITORING while Φ is being measured.
+    config.engine.threshold = -std::numeric_limits<double>::max();
+    sim::ThresholdTuner tuner;
+    sim::RunOptions o;
+    o.on_estimate = [&](const core::Estimate& e) { tuner.add(e); };
+    std::string source;
+    if (!input.empty()) {
+        sim::run_replay(config, input, o);
+        source = input;
+    } else {
+        plant::Scenario scenario = common::load_scenario(scenario_path, config);
+        if (!scenario.leaks.empty() || !scenario.valve_commands.empty())
+            std::cerr << "leaksim tune: warning: " << scenario_path
+                      << " opens leaks or valves; tune on leak-free data\n";
+        Progress progress("leaksim tune");
+        o.progress = [&](double f) { progress.show(f); };
+        sim::run_scenario(config, scenario, o);
+        source = scenario_path;
+    }
+    if (tuner.samples() < 2) {
+        std::cerr << "leaksim tune: " << source
+                  << ": fewer than two samples in MONITORING; the data is too short for the "
+                     "configured start-up\n";
+        return 2;
+    }
+    std::cout << tuner.snippet({sigmas, margin}, source, configured);
+    return 0;
+}
+
+int cmd_plant(const std::string& config_path, const std::string& scenario_path,
+              const std::string& record, double sample_s) {
+    const common::Config config = common::load_config(config_path, g_overrides);
+    const plant::Scenario scenario = common::load_scenario(scenario_path, config);
+    const auto start = std::chrono::steady_clock::now();
+    plant::Plant p(scenario.plant ? *scenario.plant : common::configured_plant(config), scenario);
+    std::ofstream out(record);
+    if (!out) throw std::runtime_error(record + ": cannot open for writing");
+    out << "t_s,q_in_m3s,q_out_m3s,h_in_m,h_out_m,leak_flow_m3s,pump_speed,mean_friction\n";
+    const double step = sample_s > 0 ? sample_s : p.step_s();
+    long steps = 0;
+    char line[256];
+    auto write = [&] {
+        const plant::Truth& t = p.truth();
+        std::snprintf(line, sizeof line, "%.9f,%.12e,%.12e,%.9f,%.9f,%.12e,%.6f,%.8f\n", t.t_s,
+                      t.q_in_m3s, t.q_out_m3s, t.h_in_m, t.h_out_m, t.leak_flow_m3s, t.pump_speed,
+                      t.mean_friction);
+        out << line;
+    };
+    write();
+    const double fine_before = p.time_s();
+    while (p.time_s() + 1e-9 < scenario.duration_s) {
+        p.advance(step);
+        write();
+    }
+    steps = std::lround((p.time_s() - fine_before) / p.step_s());
+    out.close();
+    if (!out) throw std::runtime_error(record + ": cannot write (disk full?)");
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    print_last_line({{"reaches", p.reaches()},
+                     {"dt_s", p.step_s()},
+                     {"steps", steps},
+                     {"sample_s", step},
+                     {"simulated_s", p.time_s()},
+                     {"wall_s", wall}});
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"leaksim: the leakd detector offline, on the simulated plant or a recording"};
+    app.require_subcommand(1);
+    std::string config, scenario, input, record, events, positions, leaks, markdown;
+    std::uint64_t seed = 0;
+    int seeds = 1, jobs = 1;
+    double sigmas = 6.0, margin = 2.0, sample_s = 0.0;
+
+    auto* run = app.add_subcommand("run", "run a scenario against the simulated plant");
+    run->add_option("--config", config, "configuration YAML")->required()->check(CLI::ExistingFile);
+    run->add_option("--set", g_overrides, "override a configuration value: dotted.key=value (repeatable)");
+    run->add_option("--scenario", scenario, "scenario YAML")->required()->check(CLI::ExistingFile);
+    auto* seed_opt = run->add_option("--seed", seed, "seed (overrides the scenario's)");
+    run->add_option("--record", record, "write every cycle to this CSV");
+    run->add_option("--events", events, "write the events to this NDJSON file");
+
+    auto* replay = app.add_subcommand("replay", "run the detector on a recording");
+    replay->add_option("--config", config, "configuration YAML")->required()->check(CLI::ExistingFile);
+    replay->add_option("--set", g_overrides, "override a configuration value: dotted.key=value (repeatable)");
+    replay->add_option("--input", input, "recording CSV")->required()->check(CLI::ExistingFile);
+    replay->add_option("--record", record, "write every cycle to this CSV");
+    replay->add_option("--events", events, "write the events to this NDJSON file");
+
+    auto* sweep = app.add_subcommand("sweep", "many leaks, several seeds, in parallel");
+    sweep->add_option("--config", config, "configuration YAML")->required()->check(CLI::ExistingFile);
+    sweep->add_option("--set", g_overrides, "override a configuration value: dotted.key=value (repeatable)");
+    sweep->add_option("--scenario", scenario, "scenario YAML with one leak (the template)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    sweep->add_option("--seeds", seeds, "seeds per case")->required()->check(CLI::Range(1, 100000));
+    sweep->add_option("--positions", positions, "leak positions, m (equivalent), e.g. 10,20,42");
+    sweep->add_option("--leaks", leaks, "leak sizes: m3/s or % of the flow, e.g. 1%,2%,1e-4");
+    sweep->add_option("--jobs", jobs, "parallel runs")->check(CLI::Range(1, 1024));
+    sweep->add_option("--markdown", markdown, "also write the table as Markdown to this file");
+
+    auto* tune = app.add_subcommand("tune", "recommend the threshold a from leak-free data");
+    tune->add_option("--config", config, "configuration YAML")->required()->check(CLI::ExistingFile);
+    tune->add_option("--set", g_overrides, "override a configuration value: dotted.key=value (repeatable)");
+    auto* tune_scn = tune->add_option("--scenario", scenario, "leak-free scenario YAML")->check(CLI::ExistingFile);
+    auto* tune_in = tune->add_option("--input", input, "leak-free recording CSV")->check(CLI::ExistingFile);
+    tune_scn->excludes(tune_in);
+    tune->add_option("--sigmas", sigmas, "|a| ≥ this many std of Phi")->check(CLI::PositiveNumber);
+    tune->add_option("--margin", margin, "|a| ≥ this times the deepest dip of Phi")
+        ->check(CLI::PositiveNumber);
+
+    auto* plantcmd = app.add_subcommand("plant", "run the simulated plant alone, record its truth");
+    plantcmd->add_option("--config", config, "configuration YAML")->required()->check(CLI::ExistingFile);
+    plantcmd->add_option("--set", g_overrides, "override a configuration value: dotted.key=value (repeatable)");
+    plantcmd->add_option("--scenario", scenario, "scenario YAML")->required()->check(CLI::ExistingFile);
+    plantcmd->add_option("--record", record, "CSV to write")->required();
+    plantcmd->add_option("--sample-s", sample_s, "record every S seconds (default: every plant step)")
+        ->check(CLI::PositiveNumber);
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        const int code = app.exit(e);
+        return code == 0 ? 0 : 2;
+    }
+    try {
+        if (*run)
+            return cmd_run(config, scenario, *seed_opt ? std::optional(seed) : std::nullopt, record,
+                           events);
+        if (*replay) return cmd_replay(config, input, record, events);
+        if (*sweep) return cmd_sweep(config, scenario, seeds, positions, leaks, jobs, markdown);
+        if (*tune) {
+            if (scenario.empty() && input.empty()) {
+                std::cerr << "leaksim tune: give --scenario or --input\n";
+                return 2;
+            }
+            return cmd_tune(config, scenario, input, sigmas, margin);
+        }
+        if (*plantcmd) return cmd_plant(config, scenario, record, sample_s);
+    } catch (const common::ConfigError& e) {
+        std::cerr << "leaksim: " << e.what() << "\n";
+        return 2;
+    } catch (const std::exception& e) {
+        std::cerr << "leaksim: " << e.what() << "\n";
+        return 2;
+    }
+    return 2;
+}

@@ -1,0 +1,177 @@
+// Beyond the paper: leak-free learning, the anchored friction law and steady-state isolation.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "core_test_support.hpp"
+#include "leakd/core/engine.hpp"
+#include "leakd/core/friction_law.hpp"
+#include "leakd/core/leak_free_learner.hpp"
+#include "leakd/core/steady_state_isolator.hpp"
+
+using namespace leakd;
+using core::FrictionLaw;
+
+namespace {
+
+constexpr double D = 0.0635;
+const double A = 3.14159265358979323846 * D * D / 4;
+const double re_per_q = D / (A * 1e-6);
+
+TEST(LeakFreeLearner, LearnsThroughItsDelayLine) {
+    core::LeakFreeLearner l({10.0, 1.0, 0.1, 10.0});  // τ = 10 s, delay 1 s = 10 samples
+    for (int k = 0; k < 10; ++k) l.add({0.005 + 1e-6, 0.005, 5.0, 2.0, 0.02, -1e-11});
+    EXPECT_EQ(l.state().seconds, 0.0);  // nothing has come through yet
+    l.add({0.005 + 1e-6, 0.005, 5.0, 2.0, 0.02, -1e-11});
+    EXPECT_NEAR(l.state().seconds, 0.1, 1e-12);
+    for (int k = 0; k < 200; ++k) l.add({0.005 + 1e-6, 0.005, 5.0, 2.0, 0.02, -1e-11});
+    const auto s = l.state();
+    EXPECT_TRUE(s.valid);
+    EXPECT_NEAR(s.flow_offset, 1e-6, 1e-15);
+    EXPECT_NEAR(s.friction, 0.02, 1e-15);
+    EXPECT_NEAR(s.flow, 0.0050005, 1e-15);
+    EXPECT_NEAR(s.head_drop, 3.0, 1e-12);
+    EXPECT_NEAR(s.phi_mean, -1e-11, 1e-20);
+    EXPECT_NEAR(s.phi_std, 0.0, 1e-20);
+}
+
+TEST(LeakFreeLearner, StartsAsAPlainMeanThenForgets) {
+    core::LeakFreeLearner l({1.0, 0.0, 0.1, 1.0});  // τ = 10 samples, no delay
+    l.add({0, 0, 0, 0, 1.0, 0});
+    l.add({0, 0, 0, 0, 3.0, 0});
+    EXPECT_NEAR(l.state().friction, 2.0, 1e-15);  // plain mean of the first samples
+    for (int k = 0; k < 200; ++k) l.add({0, 0, 0, 0, 5.0, 0});
+    EXPECT_NEAR(l.state().friction, 5.0, 1e-6);  // the old values are forgotten
+    l.clear();
+    EXPECT_FALSE(l.state().valid);
+}
+
+TEST(AnchoredLaw, PassesThroughItsAnchorAndRecoversTheRoughness) {
+    const double q = 0.0049;
+    const double f = core::swamee_jain(q * re_per_q, 4.4e-5, D);
+    const auto law = FrictionLaw::anchored(FrictionLaw::Kind::swamee_jain, f, q, D, re_per_q, 0);
+    EXPECT_NEAR(law(q), f, 1e-15);
+    EXPECT_NEAR(law.roughness_m, 4.4e-5, 1e-9);
+    EXPECT_NEAR(law.scale, 1.0, 1e-9);
+    // It follows the flow as the true law does.
+    for (double x : {0.0040, 0.0046, 0.0055})
+        EXPECT_NEAR(law(x), core::swamee_jain(x * re_per_q, 4.4e-5, D), 1e-9);
+    // Below the smooth-pipe value: smooth shape, scaled to pass through the anchor.
+    const double f_smooth = core::swamee_jain(q * re_per_q, 0.0, D);
+    const auto low = FrictionLaw::anchored(FrictionLaw::Kind::swamee_jain, 0.95 * f_smooth, q, D,
+                                           re_per_q, 0);
+    EXPECT_EQ(low.roughness_m, 0.0);
+    EXPECT_NEAR(low(q), 0.95 * f_smooth, 1e-15);
+    // The power law: f = c·Re^−n through the anchor, with the given n.
+    const auto pw = FrictionLaw::anchored(FrictionLaw::Kind::power, 0.021, q, D, re_per_q, 0.25);
+    EXPECT_NEAR(pw(q), 0.021, 1e-15);
+    EXPECT_NEAR(pw(2 * q), 0.021 * std::pow(2.0, -0.25), 1e-12);
+}
+
+struct Profile {
+    double q_in, q_out, h_in, h_out;
+};
+
+/// The exact steady state of a pipe leaking at z with friction law `law` on both parts.
+Profile leaking(const FrictionLaw& law, double z, double q_in, double leak, double h_in) {
+    const double k = 1.0 / (2 * 9.81 * D * A * A);
+    const double q_out = q_in - leak;
+    const double drop = k * (z * law(q_in) * q_in * q_in + (85.0 - z) * law(q_out) * q_out * q_out);
+    return {q_in, q_out, h_in, h_in - drop};
+}
+
+core::SteadyIsolatorParams isolator_params() {
+    return {85.0, 1.0 / (2 * 9.81 * D * A * A), 0.118, 0.02, 15.0, 10.0};
+}
+
+TEST(SteadyStateIsolator, ExactOnTheSteadyStateOfAFlowDependentLaw) {
+    FrictionLaw law;
+    law.kind = FrictionLaw::Kind::swamee_jain;
+    law.roughness_m = 4.4e-5;
+    law.diameter_m = D;
+    law.reynolds_per_flow = re_per_q;
+    for (double z = 5.0; z <= 80.0; z += 2.5) {
+        core::SteadyStateIsolator iso(isolator_params());
+        iso.start(law, 0.0, 0.0);
+        const Profile p = leaking(law, z, 0.0049, 1e-4, 4.8);
+        for (int k = 0; k < 500; ++k) iso.add(p.q_in, p.q_out, p.h_in, p.h_out);
+        EXPECT_NEAR(iso.position(), z, 1e-6) << "z = " << z;
+        EXPECT_NEAR(iso.leak_flow(), 1e-4, 1e-15);
+    }
+}
+
+TEST(SteadyStateIsolator, OperatingPointChangesAndOffsetsAreHandled) {
+    FrictionLaw law;
+    law.kind = FrictionLaw::Kind::swamee_jain;
+    law.roughness_m = 4.4e-5;
+    law.diameter_m = D;
+    law.reynolds_per_flow = re_per_q;
+    core::SteadyStateIsolator iso(isolator_params());
+    const double offset = 4.6e-6;  // the meters disagree by 0.1 % of the flow
+    iso.start(law, offset, 0.0);
+    const Profile a = leaking(law, 31.0, 0.0049, 1e-4, 4.8);
+    const Profile b = leaking(law, 31.0, 0.0053, 1.05e-4, 5.6);  // the pump sped up
+    for (int k = 0; k < 400; ++k) iso.add(a.q_in + offset / 2, a.q_out - offset / 2, a.h_in, a.h_out);
+    // The change itself is a transient: left out, then the hold-off.
+    for (int k = 0; k < 20; ++k) {
+        const double x = k / 20.0;
+        iso.add(a.q_in + offset / 2, a.q_out - offset / 2, a.h_in + x * (b.h_in - a.h_in),
+                a.h_out + x * (b.h_out - a.h_out));
+    }
+    EXPECT_EQ(iso.segment_samples(), 0u);
+    for (int k = 0; k < 400; ++k) iso.add(b.q_in + offset / 2, b.q_out - offset / 2, b.h_in, b.h_out);
+    EXPECT_NEAR(iso.position(), 31.0, 1e-6);
+    EXPECT_NEAR(iso.leak_flow(), 1.05e-4, 1e-12);  // the current segment's
+    EXPECT_EQ(iso.samples(), 400u + 400u - 128u);  // 15 s hold-off = 128 samples
+}
+
+TEST(SteadyStateIsolator, ConfidenceIntervalShrinksWithData) {
+    FrictionLaw law = FrictionLaw::constant_f(0.021);
+    core::SteadyStateIsolator iso(isolator_params());
+    iso.start(law, 0.0, 1e-4);  // f̄ known to 0.01 %
+    const Profile p = leaking(law, 40.0, 0.0049, 1e-4, 4.8);
+    std::mt19937_64 rng(3);
+    std::normal_distribution<double> noise(0.0, 2e-6);
+    double ci_short = 0, ci_long = 0;
+    for (int k = 0; k < 20000; ++k) {
+        iso.add(p.q_in + noise(rng), p.q_out + noise(rng), p.h_in, p.h_out);
+        if (k == 999) ci_short = iso.ci95();
+    }
+    ci_long = iso.ci95();
+    EXPECT_LT(ci_long, ci_short);
+    EXPECT_LT(std::abs(iso.position() - 40.0), ci_long);
+    // The law's part alone is |dz/ds|·σ_s with dz/ds = −S_ah/S_aa = −ΔH/a (one steady state):
+    // about 0.2 m for 0.01 % here (ALGORITHM.md §11: 0.1 % of friction moves z by ≈ 2 m).
+    const double k = 1.0 / (2 * 9.81 * D * A * A);
+    const double law_part =
+        (p.h_in - p.h_out) / (k * 0.021 * (p.q_in * p.q_in - p.q_out * p.q_out)) * 1e-4;
+    EXPECT_NEAR(law_part, 0.2, 0.05);
+    EXPECT_GE(ci_long, 1.96 * law_part * 0.999);
+    EXPECT_LE(ci_long, 1.96 * law_part * 1.1);
+}
+
+TEST(EngineLearning, AMeterOffsetIsLearntAndRaisesNoAlarm) {
+    auto cfg = test::prototype_engine(2);
+    cfg.startup_s = 10.0;
+    cfg.learning = true;
+    cfg.learning_time_constant_s = 30.0;
+    cfg.learning_delay_s = 10.0;
+    cfg.learning_min_s = 30.0;
+    cfg.adaptive_threshold = true;
+    cfg.threshold_floor = -2e-11;
+    core::Engine engine(cfg);
+    const double q = test::dw_flow(cfg.pipe, 0.019, 5.0, 2.0);
+    const double offset = 4.6e-6;  // 0.1 % of the flow: −Φ ≈ 2.75·δ² = 5.8e-11 without learning
+    core::Estimate e;
+    for (int k = 0; k < 5000; ++k) {
+        const double w = 1e-9 * std::sin(0.3 * k);
+        e = engine.step(test::steady_sample(k * cfg.sample_period_s, q + offset + w, q + w, 5.0, 2.0));
+        ASSERT_EQ(e.events & core::event::alarm, 0u) << "at sample " << k;
+    }
+    EXPECT_NEAR(e.flow_offset_m3s, offset, 1e-9);
+    EXPECT_NEAR(e.leak_flow_balance_m3s, 0.0, 1e-9);
+}
+
+}  // namespace

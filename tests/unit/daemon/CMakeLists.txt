@@ -1,0 +1,23 @@
+# leakd's unit tests: protocol, configuration, the real-time loop (behaviour, no allocation,
+# no system call) and the supervisor on a test double of the DAQ.
+leakd_add_test(test_daemon
+  SOURCES
+    test_protocol.cpp
+    test_daemon_config.cpp
+    test_latency_histogram.cpp
+    test_valve_control.cpp
+    test_rt_loop.cpp
+    test_recorder.cpp
+  LIBS leakd_daemon leakd_ctl yaml-cpp)
+
+# Its own binary: it replaces the global operator new (and malloc) to count allocations.
+leakd_add_test(test_rt_allocation SOURCES test_rt_allocation.cpp LIBS leakd_daemon)
+# g++ 12 cannot see that the replaced operator new pairs with the replaced operator delete.
+target_compile_options(test_rt_allocation PRIVATE -Wno-mismatched-new-delete)
+
+# Its own binary: it forks and installs a seccomp filter in the child.
+leakd_add_test(test_rt_syscalls SOURCES test_rt_syscalls.cpp LIBS leakd_daemon leakd_hal_sim)
+
+# leakd in-process on the test double: the socket, its abuse, credentials, reload, systemd.
+leakd_add_test(test_supervisor SOURCES test_supervisor.cpp test_sd_notify.cpp
+               LIBS leakd_daemon yaml-cpp)

@@ -1,0 +1,141 @@
+// The per-cycle HAL path allocates nothing: ReplayDaq::read/write (the recording reader's next()
+// included), SimDaq::read/write (the plant's advance included, faults injected),
+// InputConversion::convert and ValveOutputs, counted with a replaced operator new.
+// (ComediDaq's cycle is counted the same way inside the comedi-vm test, against the kernel.)
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "hal_test_support.hpp"
+#include "leakd/common/scenario.hpp"
+#include "leakd/hal/input_conversion.hpp"
+#include "leakd/hal/replay_daq.hpp"
+#include "leakd/hal/sim_daq.hpp"
+#include "leakd/hal/valve_outputs.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+std::atomic<bool> g_counting{false};
+}  // namespace
+
+void* operator new(std::size_t n) {
+    if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+    if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+    throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+    return operator new(n);
+}
+void operator delete(void* p) noexcept {
+    std::free(p);
+}
+void operator delete[](void* p) noexcept {
+    std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+    std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+    std::free(p);
+}
+
+namespace {
+
+TEST(HalAllocation, TheCounterCounts) {
+    g_allocations = 0;
+    g_counting = true;
+    auto* p = new int(3);
+    g_counting = false;
+    delete p;
+    EXPECT_EQ(g_allocations.load(), 1);
+}
+
+TEST(HalAllocation, ReplayAndConversionCyclesAllocateNothing) {
+    leakd::test::TempDir d;
+    std::ostringstream s;
+    s.precision(12);
+    s << "t_s,q_in_m3s,q_out_m3s,h_in_m,h_out_m,comment\n";
+    for (int k = 0; k < 5000; ++k)
+        s << k * 0.118 << ",0.0046,0.0045," << 4.5 + 1e-4 * (k % 7) << ",1.2,some text here\n";
+    const auto cfg = leakd::test::prototype_config().daq;
+    leakd::hal::ReplayDaq daq(d.write("a.csv", s.str()), 0.118);
+    daq.configure();
+    const leakd::hal::InputConversion conv(cfg);
+    const leakd::hal::ValveOutputs outputs(cfg);
+    daq.activate(outputs.safe());
+
+    leakd::hal::InputFrame in;
+    leakd::hal::ConvertedInput sample;
+    leakd::hal::OutputFrame out;
+    std::array<double, leakd::hal::max_outputs> percent{};
+    long cycles = 0;
+    g_allocations = 0;
+    g_counting = true;
+    while (!daq.exhausted()) {
+        if (!daq.read(in).ok()) break;
+        conv.convert(in, 0.0, sample);
+        percent[0] = static_cast<double>(cycles % 101);
+        outputs.fill(out, percent);
+        outputs.set(out, 1, 50.0);
+        (void)daq.write(out);
+        ++cycles;
+    }
+    // A failed read past the end, on the error path, allocates nothing either.
+    (void)daq.read(in);
+    leakd::hal::InputConversion::mark_failed(1.0, sample);
+    g_counting = false;
+    EXPECT_EQ(cycles, 5000);
+    EXPECT_EQ(g_allocations.load(), 0) << "the HAL cycle allocated";
+}
+
+TEST(HalAllocation, SimDaqCyclesAllocateNothingWithFaultsInjected) {
+    auto cfg = leakd::common::parse_config(leakd::test::prototype_with_daq("daq: {driver: sim}\n"),
+                                           "sim.yaml");
+    cfg.daq.sim.error_every_n = 50;
+    cfg.daq.sim.error_burst = 2;
+    cfg.daq.sim.lost_at_cycle = 300;
+    cfg.daq.sim.lost_for_cycles = 20;
+    leakd::plant::Scenario scenario;
+    scenario.duration_s = 120.0;
+    scenario.pump = {{0.0, 0.8}, {30.0, 0.9}};
+    leakd::hal::SimDaq daq(cfg.daq, leakd::common::configured_plant(cfg), scenario,
+                           cfg.engine.sample_period_s);
+    daq.configure();
+    const leakd::hal::InputConversion conv(cfg.daq);
+    const leakd::hal::ValveOutputs outputs(cfg.daq);
+    daq.activate(outputs.safe());
+    leakd::hal::InputFrame in;
+    leakd::hal::ConvertedInput sample;
+    leakd::hal::OutputFrame out;
+    std::array<double, leakd::hal::max_outputs> percent{};
+    long failed = 0, lost = 0;
+    g_allocations = 0;
+    g_counting = true;
+    for (long k = 0; k < 1000; ++k) {
+        const auto r = daq.read(in);
+        if (r.ok())
+            conv.convert(in, 0.0, sample);
+        else
+            leakd::hal::InputConversion::mark_failed(0.0, sample);
+        failed += r.status == leakd::hal::IoStatus::failed;
+        lost += r.status == leakd::hal::IoStatus::device_lost;
+        percent[0] = k > 500 ? 100.0 : 0.0;
+        outputs.fill(out, percent);
+        (void)daq.write(out);
+        if (r.status == leakd::hal::IoStatus::device_lost) {
+            g_counting = false;  // reopen() is not on the real-time path
+            (void)daq.reopen();
+            g_counting = true;
+        }
+    }
+    g_counting = false;
+    EXPECT_GT(failed, 10);
+    EXPECT_EQ(lost, 20);
+    EXPECT_EQ(g_allocations.load(), 0) << "SimDaq's cycle allocated";
+}
+
+}  // namespace
