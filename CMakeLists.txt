@@ -37,6 +37,16 @@ if(LEAKD_SANITIZE)
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(LEAKD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "LEAKD_FUZZ needs clang (the fuzz preset uses clang-14)")
+  endif()
+  # Every library is built with coverage for libFuzzer and checked by ASan and UBSan, so that the
+  # fuzzers see and stop on what happens inside the parsers; tests/fuzz links libFuzzer itself.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 add_subdirectory(src/core)
 add_subdirectory(src/plant)
@@ -45,6 +55,10 @@ add_subdirectory(hal)
 add_subdirectory(src/daemon)
 add_subdirectory(src/ctl)
 add_subdirectory(src/sim)
+if(LEAKD_FUZZ)
+  # Directly, not through tests/: the fuzz preset builds no tests.
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(LEAKD_BUILD_TESTS)
   enable_testing()

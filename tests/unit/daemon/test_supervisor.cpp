@@ -266,6 +266,9 @@ TEST(Supervisor, AbuseDoesNotStopOthersBeingServedNorMissADeadline) {
     // that a client that does not read loses messages within the test.
     RunningDaemon d(test::options(dir, quick_config(dir, [](YAML::Node& r) {
                                       r["daemon"]["clients"]["queue_messages"] = 16;
+                                      // The storm's connections come and go faster than any
+                                      // limit of 128 would notice: room for them.
+                                      r["daemon"]["clients"]["max_clients"] = 1000;
                                       r["daemon"]["clients"]["socket_buffer_bytes"] = 4096;
                                   }),
                                   /*simulated=*/false, 1.0));
@@ -288,18 +291,18 @@ TEST(Supervisor, AbuseDoesNotStopOthersBeingServedNorMissADeadline) {
     std::atomic<bool> done{false};
     std::thread storm([&] {  // connect/disconnect storm, garbage, 1 MiB lines
         const std::string mib(1 << 20, 'x');
-        for (int i = 0; i < 300 && !done; ++i) {
+        for (int i = 0; !done; ++i) {
             LineClient s(sock);
             if (i % 3 == 0) s.send("{{{{ garbage ]]\n\x01\x02\x03\n");
             if (i % 50 == 0) s.send(mib + "\n" + mib);
         }
     });
-    // The well-behaved client keeps getting answers, promptly.
-    for (int i = 0; i < 40; ++i) {
+    // The well-behaved client keeps getting answers, promptly, for 5 s of abuse (over 40 cycles).
+    const auto abuse_end = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    for (int i = 0; std::chrono::steady_clock::now() < abuse_end; ++i) {
         const auto t0 = std::chrono::steady_clock::now();
         const json r = good.request(R"({"cmd":"status","id":7})", 5.0);
         ASSERT_TRUE(r.is_object()) << "no reply to status " << i;
-        std::fprintf(stderr, "DEBUG %d cycles %s seq %s\n", i, r["result"]["loop"]["cycles"].dump().c_str(), r["seq"].dump().c_str());
         EXPECT_EQ(r["ok"], true);
         EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
         std::this_thread::sleep_for(std::chrono::milliseconds(25));
@@ -320,7 +323,7 @@ TEST(Supervisor, AbuseDoesNotStopOthersBeingServedNorMissADeadline) {
     for (int i = 0; i < 100; i += 9) EXPECT_TRUE(crowd[static_cast<std::size_t>(i)]->next("estimate", 5).is_object()) << i;
     const json st = status_of(good);
     EXPECT_GE(st["clients"]["connected"].get<int>(), 102);
-    EXPECT_GT(st["clients"]["messages_dropped"].get<std::uint64_t>(), 0u) << st["clients"].dump() << st["loop"]["cycles"];  // the mute one's
+    EXPECT_GT(st["clients"]["messages_dropped"].get<std::uint64_t>(), 0u);  // the mute one's
     EXPECT_EQ(st["loop"]["deadline_misses"].get<std::uint64_t>(), misses_before) << st["loop"].dump();
     EXPECT_EQ(st["loop"]["snapshots_dropped"].get<std::uint64_t>(), 0u);
     // The mute client, reading at last, is told how many it lost.

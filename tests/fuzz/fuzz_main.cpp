@@ -1,0 +1,15 @@
+// One libFuzzer target: LEAKD_FUZZ_ENTRY names its entry point in entry_points.hpp (the
+// targets differ only in that, so they share this file; tests/fuzz/CMakeLists.txt).
+
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+#include "entry_points.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    // A documented rejection is caught inside; whatever escapes ends the run as a crash.
+    (void)leakd::fuzz::LEAKD_FUZZ_ENTRY(
+        std::string_view(reinterpret_cast<const char*>(data), size));
+    return 0;
+}

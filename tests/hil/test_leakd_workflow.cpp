@@ -1,0 +1,256 @@
+// The operator's workflow, hardware in the loop: the real leakd on SimDaq (the simulated plant
+// behind the board's conversion chain) on a simulated clock, driven by the real leakctl, as an
+// operator would: wait for MONITORING, open V-1, see the alarm and the isolation near V-1,
+// status, ack, close the valve, rearm, MONITORING again. And leakd stopped by SIGTERM in the
+// middle of a run: exit 0, socket removed, and its recording replays (leaksim) to the same
+// alarm.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+using json = nlohmann::json;
+using testing::HasSubstr;
+
+namespace {
+
+const std::string src = LEAKD_SOURCE_DIR;
+
+struct TempDir {
+    std::filesystem::path path;
+    TempDir() {
+        std::string t = (std::filesystem::temp_directory_path() / "leakd-hil-XXXXXX").string();
+        path = ::mkdtemp(t.data());
+    }
+    ~TempDir() {
+        std::error_code ec;
+        std::filesystem::remove_all(path, ec);
+    }
+    [[nodiscard]] std::string operator/(const std::string& n) const { return (path / n).string(); }
+};
+
+struct Result {
+    int code = -1;
+    std::string out;
+};
+
+/// Runs a command line (through the shell), capturing stdout (stderr goes to stdout too).
+Result sh(const std::string& cmd) {
+    Result r;
+    FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
+    if (!p) return r;
+    char buf[4096];
+    std::size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+    const int st = ::pclose(p);
+    r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    return r;
+}
+
+/// leakd in a child process, its stderr in a log file.
+class Leakd {
+public:
+    Leakd(const TempDir& dir, const std::string& scenario) : dir_(dir) {
+        socket = dir / "leakd.sock";
+        log = dir / "leakd.log";
+        pid_ = ::fork();
+        if (pid_ == 0) {
+            std::freopen(log.c_str(), "w", stderr);
+            const std::string cfg = src + "/config/prototype-sim.yaml";
+            const std::string sc = src + "/config/scenarios/" + scenario;
+            const std::string rec = dir / "rec";
+            ::execl(LEAKD_BIN, LEAKD_BIN, "--config", cfg.c_str(), "--scenario", sc.c_str(),
+                    "--socket", socket.c_str(), "--record-dir", rec.c_str(), "--simulated-clock",
+                    static_cast<char*>(nullptr));
+            std::_Exit(127);
+        }
+        for (int i = 0; i < 400 && !std::filesystem::exists(socket); ++i)
+            std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    }
+    ~Leakd() {
+        if (pid_ > 0) {
+            ::kill(pid_, SIGKILL);
+            ::waitpid(pid_, nullptr, 0);
+        }
+    }
+    /// SIGTERM and the exit code (-1 if it did not exit within `timeout_s`).
+    int terminate(double timeout_s = 20.0) {
+        ::kill(pid_, SIGTERM);
+        const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+        while (std::chrono::steady_clock::now() < end) {
+            int st = 0;
+            if (::waitpid(pid_, &st, WNOHANG) == pid_) {
+                pid_ = -1;
+                return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+            }
+            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        }
+        return -1;
+    }
+    /// leakctl against this leakd.
+    [[nodiscard]] Result ctl(const std::string& args) const {
+        return sh(std::string(LEAKCTL_BIN) + " --socket " + socket + " " + args);
+    }
+    std::string socket, log;
+
+private:
+    const TempDir& dir_;
+    pid_t pid_ = -1;
+};
+
+/// The JSON lines of a `watch --json` output.
+std::vector<json> messages(const std::string& out) {
+    std::vector<json> v;
+    std::istringstream in(out);
+    std::string line;
+    while (std::getline(in, line)) {
+        json j = json::parse(line, nullptr, false);
+        if (j.is_object()) v.push_back(j);
+    }
+    return v;
+}
+
+TEST(LeakdWorkflow, ValveOpenAlarmIsolationAckCloseRearm) {
+    TempDir dir;
+    Leakd d(dir, "operator-valve-test.yaml");
+    ASSERT_TRUE(std::filesystem::exists(d.socket)) << sh("cat " + d.log).out;
+
+    Result r = d.ctl("watch --until MONITORING --max-time 60");
+    ASSERT_EQ(r.code, 0) << r.out;
+    // The operator opens V-1 (for the longest a test may last: it outlives the isolation).
+    r = d.ctl("valve open V-1 --for 900");
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_THAT(r.out, HasSubstr("V-1 opening to 100 %"));
+    r = d.ctl("watch --json --until ISOLATED --max-time 120");
+    ASSERT_EQ(r.code, 0) << r.out;
+    const auto msgs = messages(r.out);
+    json alarm, isolation;
+    for (const auto& m : msgs) {
+        if (m["type"] == "alarm") alarm = m;
+        if (m["type"] == "isolation") isolation = m;
+    }
+    ASSERT_TRUE(alarm.is_object()) << "no alarm event";
+    ASSERT_TRUE(isolation.is_object()) << "no isolation event";
+    const double position = isolation["position_m"].get<double>();
+    EXPECT_NEAR(position, 20.0, 2.5) << "V-1 is at 20.0 m (equivalent length)";
+
+    r = d.ctl("status");
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_THAT(r.out, HasSubstr("ISOLATED"));
+    EXPECT_THAT(r.out, HasSubstr("not acknowledged"));
+    EXPECT_THAT(r.out, HasSubstr("nearest valve V-1"));
+    r = d.ctl("status --json");
+    ASSERT_EQ(r.code, 0) << r.out;
+    const json st = json::parse(r.out);
+    EXPECT_EQ(st["state"], "ISOLATED");
+    EXPECT_TRUE(st["alarm"].is_object());
+
+    // Another valve may not open while the alarm stands.
+    r = d.ctl("valve open V-2");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_THAT(r.out, HasSubstr("leak alarm is active"));
+
+    EXPECT_EQ(d.ctl("ack").code, 0);
+    r = d.ctl("ack");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_THAT(r.out, HasSubstr("acknowledged already"));
+    EXPECT_THAT(d.ctl("status").out, HasSubstr("acknowledged"));
+    r = d.ctl("valve close V-1");
+    EXPECT_EQ(r.code, 0) << r.out;
+    r = d.ctl("rearm");
+    EXPECT_EQ(r.code, 0) << r.out;
+    r = d.ctl("watch --until MONITORING --max-time 60");
+    EXPECT_EQ(r.code, 0) << r.out;
+    r = d.ctl("status --json");
+    const json after = json::parse(r.out);
+    EXPECT_EQ(after["state"], "MONITORING");
+    EXPECT_TRUE(after["alarm"].is_null());
+    EXPECT_DOUBLE_EQ(after["valves"][0]["open_percent"].get<double>(), 0.0);
+
+    EXPECT_EQ(d.terminate(), 0);
+}
+
+TEST(LeakdWorkflow, LeakctlExitCodes) {
+    TempDir dir;
+    // Not running: exit 3, and the message names the socket.
+    Result r = sh(std::string(LEAKCTL_BIN) + " --socket " + (dir / "none.sock") + " status");
+    EXPECT_EQ(r.code, 3);
+    EXPECT_THAT(r.out, HasSubstr(dir / "none.sock"));
+    EXPECT_THAT(r.out, HasSubstr("not running"));
+    // Bad usage: exit 2.
+    EXPECT_EQ(sh(std::string(LEAKCTL_BIN) + " frobnicate").code, 2);
+    EXPECT_EQ(sh(std::string(LEAKCTL_BIN) + " valve open").code, 2);
+    EXPECT_EQ(sh(std::string(LEAKCTL_BIN) + " valve open V-1 --percent 150").code, 2);
+    EXPECT_EQ(sh(std::string(LEAKCTL_BIN) + " --help").code, 0);
+    // leakd answering with an error: exit 1.
+    Leakd d(dir, "operator-valve-test.yaml");
+    r = d.ctl("valve open V-7");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_THAT(r.out, HasSubstr("unknown valve"));
+    EXPECT_EQ(d.ctl("rearm").code, 1);  // no alarm
+    EXPECT_EQ(d.terminate(), 0);
+    r = d.ctl("status");
+    EXPECT_EQ(r.code, 3);
+}
+
+TEST(LeakdWorkflow, CheckConfig) {
+    Result r = sh(std::string(LEAKD_BIN) + " --check-config " + src + "/config/prototype.yaml");
+    EXPECT_EQ(r.code, 0) << r.out;
+    for (const char* s : {"N   = 2 reaches", "b   = ", "dt  = Z/(N b)", "Ca  = g A / b", "q_in ", "h_out",
+                          "V-1", "recording: /var/lib/leakd/"})
+        EXPECT_THAT(r.out, HasSubstr(s));
+    TempDir dir;
+    std::ofstream(dir / "bad.yaml") << "pipe:\n  length_m: 85.0\n  lenght_m: 1\n";
+    r = sh(std::string(LEAKD_BIN) + " --check-config " + (dir / "bad.yaml"));
+    EXPECT_EQ(r.code, 2);
+    EXPECT_THAT(r.out, HasSubstr(dir / "bad.yaml"));
+}
+
+TEST(LeakdWorkflow, SigtermMidRunExitsCleanlyAndTheRecordingReplaysToTheSameAlarm) {
+    TempDir dir;
+    Leakd d(dir, "experiment1.yaml");  // a scripted leak at V-1's position at 600 s
+    ASSERT_TRUE(std::filesystem::exists(d.socket)) << sh("cat " + d.log).out;
+    Result r = d.ctl("watch --until ISOLATED --max-time 120");
+    ASSERT_EQ(r.code, 0) << r.out;
+    r = d.ctl("status --json");
+    ASSERT_EQ(r.code, 0);
+    const json st = json::parse(r.out);
+    const double alarm_t = st["alarm"]["alarm_t_s"].get<double>();
+
+    EXPECT_EQ(d.terminate(), 0);
+    EXPECT_FALSE(std::filesystem::exists(d.socket));
+    const std::string log = sh("cat " + d.log).out;
+    EXPECT_THAT(log, HasSubstr("valves at their safe values"));
+    EXPECT_THAT(log, HasSubstr("closed ("));  // the recording, flushed
+
+    std::vector<std::string> files;
+    for (const auto& e : std::filesystem::directory_iterator(dir / "rec")) files.push_back(e.path());
+    ASSERT_EQ(files.size(), 1u);
+    r = sh(std::string(LEAKSIM_BIN) + " replay --config " + src + "/config/prototype-sim.yaml --input " +
+           files[0]);
+    ASSERT_EQ(r.code, 0) << r.out.substr(0, 2000);
+    std::string last = r.out;  // the summary is the last line of standard output
+    while (!last.empty() && last.back() == '\n') last.pop_back();
+    last = last.substr(last.rfind('\n') + 1);
+    const json summary = json::parse(last, nullptr, false);
+    ASSERT_TRUE(summary.is_object()) << last;
+    ASSERT_TRUE(summary["first_alarm_s"].is_number()) << last;
+    EXPECT_NEAR(summary["first_alarm_s"].get<double>(), alarm_t, 1e-6) << "the replay's alarm";
+}
+
+}  // namespace
