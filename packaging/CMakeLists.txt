@@ -134,9 +134,15 @@ set(CPACK_INSTALL_DEFAULT_DIRECTORY_PERMISSIONS
 set(CPACK_WARN_ON_ABSOLUTE_INSTALL_DESTINATION OFF)
 include(CPack)
 
-# --- checks of the unit (CI): systemd-analyze verify and the exposure score ---
+# --- checks (CI): the unit (systemd-analyze verify, exposure at most 2.5), the man pages
+# against the programs' --help ---
 if(LEAKD_BUILD_TESTS)
   add_test(NAME packaging.unit
            COMMAND "${PROJECT_SOURCE_DIR}/scripts/check-unit" --max-exposure 2.5
                    "${CMAKE_CURRENT_SOURCE_DIR}/systemd/leakd.service")
+  if(TARGET leakd AND TARGET leakctl AND TARGET leaksim)
+    add_test(NAME packaging.manpages
+             COMMAND "${PROJECT_SOURCE_DIR}/scripts/check-manpages" "${CMAKE_CURRENT_SOURCE_DIR}/man"
+                     $<TARGET_FILE:leakd> $<TARGET_FILE:leakctl> $<TARGET_FILE:leaksim>)
+  endif()
 endif()

@@ -19,6 +19,7 @@
 #include <leakd/common/protocol.hpp>
 #include <leakd/common/recording_reader.hpp>
 #include <leakd/common/scenario.hpp>
+#include <leakd/core/engine.hpp>
 #include <leakd/daemon/client_connection.hpp>
 
 namespace leakd::fuzz {
@@ -61,6 +62,13 @@ const common::Config& simulation_config() {
     static const common::Config config =
         common::load_config(LEAKD_SOURCE_DIR "/config/prototype-sim.yaml");
     return config;
+}
+
+/// leakd and leaksim build the detector from every configuration the loader accepts, so that
+/// must work too (no exception, no undefined behaviour, no absurd allocation).
+void build_engine(const common::Config& config) {
+    const core::Engine engine(config.engine);
+    (void)engine;
 }
 
 // ---- protocol ------------------------------------------------------------------------------
@@ -196,7 +204,7 @@ std::size_t pending(int fd) {
 
 Outcome config(std::string_view data) {
     try {
-        (void)common::parse_config(std::string(data), "fuzz.yaml");
+        build_engine(common::parse_config(std::string(data), "fuzz.yaml"));
         return Outcome::accepted;
     } catch (const common::ConfigError&) {
         return Outcome::rejected;
@@ -218,7 +226,7 @@ Outcome config_overrides(std::string_view data) {
     }
     const MemFile file(text);
     try {
-        (void)common::load_config(file.path(), overrides);
+        build_engine(common::load_config(file.path(), overrides));
         return Outcome::accepted;
     } catch (const common::ConfigError&) {
         return Outcome::rejected;
@@ -336,9 +344,10 @@ Outcome request_stream(std::string_view data) {
     if (got.overlong != want.overlong)
         broken(std::to_string(got.overlong) + " lines too long, " +
                std::to_string(want.overlong) + " expected");
+    bool all_accepted = !got.lines.empty();
     for (const std::string& line : got.lines)
-        (void)request(line);
-    return got.lines.empty() ? Outcome::rejected : Outcome::accepted;
+        all_accepted = request(line) == Outcome::accepted && all_accepted;
+    return all_accepted ? Outcome::accepted : Outcome::rejected;
 }
 
 const std::vector<Target>& targets() {

@@ -23,12 +23,13 @@ class InvariantBroken : public std::logic_error {
     using std::logic_error::logic_error;
 };
 
-/// `parse_config(text, name)`; the rejection is ConfigError.
+/// `parse_config(text, name)`, then the detector (core::Engine) built from an accepted
+/// configuration, as leakd does; the rejection is ConfigError.
 Outcome config(std::string_view data);
 
 /// `load_config(path, overrides)`, the path of `leaksim --set`. The input is the overrides, one
 /// per line, then a NUL byte, then the file's text (without a NUL byte: the file alone).
-/// The rejection is ConfigError.
+/// Then the detector, as for `config`. The rejection is ConfigError.
 Outcome config_overrides(std::string_view data);
 
 /// `parse_scenario(text, name, config)` for config/prototype-sim.yaml; the rejection is
@@ -48,7 +49,7 @@ Outcome request(std::string_view line);
 /// A client's byte stream through the daemon's own framing (daemon::ClientConnection over a
 /// socket pair), written in arbitrary pieces, each line then through `request`. The first
 /// byte chooses the line limit (256 B to 64 KiB), the next four seed the piece sizes (1 B to
-/// 64 KiB), the rest is the stream. Accepted when the framing gave at least one line.
+/// 64 KiB), the rest is the stream. Accepted when the framing gave lines and each was.
 Outcome request_stream(std::string_view data);
 
 struct Target {

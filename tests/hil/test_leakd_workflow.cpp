@@ -5,23 +5,22 @@
 // middle of a run: exit 0, socket removed, and its recording replays (leaksim) to the same
 // alarm.
 
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-#include <signal.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <signal.h>
 #include <sstream>
 #include <string>
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <thread>
+#include <unistd.h>
 #include <vector>
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 using json = nlohmann::json;
@@ -56,7 +55,8 @@ Result sh(const std::string& cmd) {
     if (!p) return r;
     char buf[4096];
     std::size_t n;
-    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0)
+        r.out.append(buf, n);
     const int st = ::pclose(p);
     r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
     return r;
@@ -64,7 +64,7 @@ Result sh(const std::string& cmd) {
 
 /// leakd in a child process, its stderr in a log file.
 class Leakd {
-public:
+  public:
     Leakd(const TempDir& dir, const std::string& scenario) : dir_(dir) {
         socket = dir / "leakd.sock";
         log = dir / "leakd.log";
@@ -91,7 +91,8 @@ public:
     /// SIGTERM and the exit code (-1 if it did not exit within `timeout_s`).
     int terminate(double timeout_s = 20.0) {
         ::kill(pid_, SIGTERM);
-        const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+        const auto end =
+            std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
         while (std::chrono::steady_clock::now() < end) {
             int st = 0;
             if (::waitpid(pid_, &st, WNOHANG) == pid_) {
@@ -108,7 +109,7 @@ public:
     }
     std::string socket, log;
 
-private:
+  private:
     const TempDir& dir_;
     pid_t pid_ = -1;
 };
@@ -132,11 +133,16 @@ TEST(LeakdWorkflow, ValveOpenAlarmIsolationAckCloseRearm) {
 
     Result r = d.ctl("watch --until MONITORING --max-time 60");
     ASSERT_EQ(r.code, 0) << r.out;
+    // A watcher first (the simulated clock is fast: it must listen before the valve opens).
+    Result watched;
+    std::thread watcher([&] { watched = d.ctl("watch --json --until ISOLATED --max-time 120"); });
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
     // The operator opens V-1 (for the longest a test may last: it outlives the isolation).
     r = d.ctl("valve open V-1 --for 900");
-    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_EQ(r.code, 0) << r.out;
     EXPECT_THAT(r.out, HasSubstr("V-1 opening to 100 %"));
-    r = d.ctl("watch --json --until ISOLATED --max-time 120");
+    watcher.join();
+    r = watched;
     ASSERT_EQ(r.code, 0) << r.out;
     const auto msgs = messages(r.out);
     json alarm, isolation;
@@ -211,8 +217,8 @@ TEST(LeakdWorkflow, LeakctlExitCodes) {
 TEST(LeakdWorkflow, CheckConfig) {
     Result r = sh(std::string(LEAKD_BIN) + " --check-config " + src + "/config/prototype.yaml");
     EXPECT_EQ(r.code, 0) << r.out;
-    for (const char* s : {"N   = 2 reaches", "b   = ", "dt  = Z/(N b)", "Ca  = g A / b", "q_in ", "h_out",
-                          "V-1", "recording: /var/lib/leakd/"})
+    for (const char* s : {"N   = 2 reaches", "b   = ", "dt  = Z/(N b)", "Ca  = g A / b", "q_in ",
+                          "h_out", "V-1", "recording: /var/lib/leakd/"})
         EXPECT_THAT(r.out, HasSubstr(s));
     TempDir dir;
     std::ofstream(dir / "bad.yaml") << "pipe:\n  length_m: 85.0\n  lenght_m: 1\n";
@@ -239,13 +245,15 @@ TEST(LeakdWorkflow, SigtermMidRunExitsCleanlyAndTheRecordingReplaysToTheSameAlar
     EXPECT_THAT(log, HasSubstr("closed ("));  // the recording, flushed
 
     std::vector<std::string> files;
-    for (const auto& e : std::filesystem::directory_iterator(dir / "rec")) files.push_back(e.path());
+    for (const auto& e : std::filesystem::directory_iterator(dir / "rec"))
+        files.push_back(e.path());
     ASSERT_EQ(files.size(), 1u);
-    r = sh(std::string(LEAKSIM_BIN) + " replay --config " + src + "/config/prototype-sim.yaml --input " +
-           files[0]);
+    r = sh(std::string(LEAKSIM_BIN) + " replay --config " + src +
+           "/config/prototype-sim.yaml --input " + files[0]);
     ASSERT_EQ(r.code, 0) << r.out.substr(0, 2000);
     std::string last = r.out;  // the summary is the last line of standard output
-    while (!last.empty() && last.back() == '\n') last.pop_back();
+    while (!last.empty() && last.back() == '\n')
+        last.pop_back();
     last = last.substr(last.rfind('\n') + 1);
     const json summary = json::parse(last, nullptr, false);
     ASSERT_TRUE(summary.is_object()) << last;

@@ -8,6 +8,12 @@ function(leakd_add_test name)
   if(NOT T_LABELS)
     set(T_LABELS unit)
   endif()
+  # One label per binary: gtest_discover_tests does not pass a list through to
+  # set_tests_properties intact.
+  list(LENGTH T_LABELS n)
+  if(n GREATER 1)
+    message(FATAL_ERROR "leakd_add_test(${name}): one label only, got ${T_LABELS}")
+  endif()
   gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -15,7 +15,8 @@ std::uint32_t load_mode(YamlMap& m, const std::string& key, std::uint32_t fallba
     if (!m.has(key)) return fallback;
     const std::string s = m.string(key);
     if (s.size() < 2 || s[0] != '0')
-        m.fail(key, "write the mode in octal with its leading zero, e.g. \"0660\"; got '" + s + "'");
+        m.fail(key,
+               "write the mode in octal with its leading zero, e.g. \"0660\"; got '" + s + "'");
     std::uint32_t v = 0;
     for (std::size_t i = 0; i < s.size(); ++i) {
         if (s[i] < '0' || s[i] > '7' || i > 4)
@@ -39,9 +40,10 @@ void load_rt(YamlMap m, RtConfig& rt) {
     rt.lock_memory = m.boolean("lock_memory", rt.lock_memory);
     rt.stack_prefault_bytes =
         m.integer("stack_prefault_bytes", rt.stack_prefault_bytes, 0, 64LL * 1024 * 1024);
-    rt.max_consecutive_misses =
-        static_cast<int>(m.integer("max_consecutive_misses", rt.max_consecutive_misses, 1, 1000000));
-    rt.histogram_bins = static_cast<int>(m.integer("histogram_bins", rt.histogram_bins, 10, 1000000));
+    rt.max_consecutive_misses = static_cast<int>(
+        m.integer("max_consecutive_misses", rt.max_consecutive_misses, 1, 1000000));
+    rt.histogram_bins =
+        static_cast<int>(m.integer("histogram_bins", rt.histogram_bins, 10, 1000000));
     m.finish();
 }
 

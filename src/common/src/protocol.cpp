@@ -17,20 +17,23 @@ struct BadRequest {
     std::string message;
 };
 
+/// Thrown by the parser's callback when a line nests deeper than max_request_depth.
+struct TooDeep {};
+
 void only_keys(const json& obj, std::initializer_list<const char*> allowed) {
     for (const auto& [key, value] : obj.items()) {
         bool ok = key == "cmd" || key == "id";
-        for (const char* a : allowed) ok = ok || key == a;
+        for (const char* a : allowed)
+            ok = ok || key == a;
         if (!ok) {
             std::string names;
             for (const char* a : allowed) {
                 if (!names.empty()) names += ", ";
                 names += a;
             }
-            throw BadRequest{"unknown key '" + key + "' for command '" +
-                             obj["cmd"].get<std::string>() + "'" +
-                             (names.empty() ? std::string(" (it takes none)")
-                                            : " (it takes: " + names + ")")};
+            throw BadRequest{
+                "unknown key '" + key + "' for command '" + obj["cmd"].get<std::string>() + "'" +
+                (names.empty() ? std::string(" (it takes none)") : " (it takes: " + names + ")")};
         }
     }
 }
@@ -74,7 +77,8 @@ Command parse_command(const json& obj, const std::string& cmd) {
         only_keys(obj, {"histogram"});
         StatusCommand c;
         if (obj.contains("histogram")) {
-            if (!obj["histogram"].is_boolean()) throw BadRequest{"'histogram' must be true or false"};
+            if (!obj["histogram"].is_boolean())
+                throw BadRequest{"'histogram' must be true or false"};
             c.histogram = obj["histogram"].get<bool>();
         }
         return c;
@@ -102,7 +106,8 @@ Command parse_command(const json& obj, const std::string& cmd) {
         if (!obj.contains("valve") || !obj["valve"].is_string())
             throw BadRequest{"'valve' (a valve name, or \"all\") is required"};
         c.valve = obj["valve"].get<std::string>();
-        if (!obj.contains("open_percent")) throw BadRequest{"'open_percent' (0 to 100) is required"};
+        if (!obj.contains("open_percent"))
+            throw BadRequest{"'open_percent' (0 to 100) is required"};
         c.open_percent = read_number(obj, "open_percent");
         if (c.open_percent < 0.0 || c.open_percent > 100.0)
             throw BadRequest{"'open_percent' must be in [0, 100], got " +
@@ -128,7 +133,9 @@ Command parse_command(const json& obj, const std::string& cmd) {
 
 }  // namespace
 
-std::string_view topic_name(Topic t) { return topic_names[static_cast<std::size_t>(t)]; }
+std::string_view topic_name(Topic t) {
+    return topic_names[static_cast<std::size_t>(t)];
+}
 
 std::optional<Topic> topic_from_name(std::string_view name) {
     for (std::size_t i = 0; i < topic_count; ++i)
@@ -151,9 +158,22 @@ std::string_view command_name(const Command& c) {
 std::variant<Request, RequestError> parse_request(std::string_view line) {
     json obj;
     try {
-        obj = json::parse(line);
+        // `depth` counts the arrays and objects around the one starting.
+        obj = json::parse(line, [](int depth, json::parse_event_t event, json&) {
+            if ((event == json::parse_event_t::object_start ||
+                 event == json::parse_event_t::array_start) &&
+                depth >= max_request_depth)
+                throw TooDeep{};
+            return true;
+        });
+    } catch (const TooDeep&) {
+        return RequestError{nullptr, "nested deeper than " + std::to_string(max_request_depth) +
+                                         " levels"};
     } catch (const json::parse_error& e) {
         return RequestError{nullptr, "not JSON: syntax error at byte " + std::to_string(e.byte)};
+    } catch (const json::out_of_range&) {
+        // The parser reports a number beyond a double's range (1e400) so, not as a parse_error.
+        return RequestError{nullptr, "not JSON: a number beyond the range of a double"};
     }
     if (!obj.is_object()) return RequestError{nullptr, "a request must be a JSON object"};
     json id = obj.contains("id") ? obj["id"] : json(nullptr);
@@ -211,11 +231,14 @@ std::string encode_message(const json& message, std::uint64_t seq, double t_s) {
     return frame_message(encode_body(message), seq, t_s);
 }
 
-json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+json number(double v) {
+    return std::isfinite(v) ? json(v) : json(nullptr);
+}
 
 json hello_message(const json& details) {
     json m = {{"type", "hello"}, {"version", version}};
-    for (const auto& [k, v] : details.items()) m[k] = v;
+    for (const auto& [k, v] : details.items())
+        m[k] = v;
     return m;
 }
 

@@ -24,6 +24,18 @@ void positive(double v, const char* key) {
 void non_negative(double v, const char* key) {
     if (!(v >= 0.0) || !std::isfinite(v)) fail(key, v, "it must be zero or positive");
 }
+/// The engine counts these durations in samples, and keeps learning.delay_s worth of them: more
+/// than 10^7 sample periods (two weeks at 0.118 s) is a typing error, and beyond the range of
+/// the counts, undefined behaviour (1e300 s) or an allocation that cannot succeed.
+constexpr double max_duration_samples = 1e7;
+void at_most_samples(double seconds, double period_s, const char* key) {
+    if (!(seconds >= 0.0 && seconds / period_s <= max_duration_samples)) {
+        std::ostringstream msg;
+        msg << seconds << " s is out of range: it must be from 0 to " << max_duration_samples
+            << " sample periods (" << max_duration_samples * period_s << " s)";
+        throw ParameterError(key, msg.str());
+    }
+}
 void count_at_least(int v, int lo, const char* key) {
     if (v < lo) {
         std::ostringstream msg;
@@ -74,6 +86,14 @@ DerivedPipe validate(const EngineConfig& c) {
         count_at_least(p.stuck_samples, 0, "detector.checks.*.stuck_samples");
         count_at_least(p.spike_samples, 0, "detector.checks.*.spike_samples");
     }
+    at_most_samples(c.startup_s, c.sample_period_s, "detector.startup_s");
+    at_most_samples(c.fault_recovery_s, c.sample_period_s, "detector.fault_recovery_s");
+    at_most_samples(c.isolation_settle_s, c.sample_period_s, "detector.isolation.settle_s");
+    at_most_samples(c.steady_holdoff_s, c.sample_period_s, "detector.isolation.steady.holdoff_s");
+    at_most_samples(c.steady_batch_s, c.sample_period_s, "detector.isolation.steady.batch_s");
+    at_most_samples(c.learning_delay_s, c.sample_period_s, "detector.learning.delay_s");
+    at_most_samples(c.learning_shape_time_constant_s, c.sample_period_s,
+                    "detector.learning.shape_time_constant_s");
     try {
         const PositionMap check(c.position_map);
         (void)check;

@@ -13,7 +13,8 @@ LeakFreeLearner::LeakFreeLearner(const LearnerParams& p)
                                     std::max(p.shape_time_constant_s, p.sample_period_s))),
       shape_(FrictionLaw::constant_f(1.0)),
       shape_after_(std::max<std::size_t>(
-          1, static_cast<std::size_t>(std::ceil(p.shape_time_constant_s / p.sample_period_s)))) {}
+          1, static_cast<std::size_t>(std::ceil(p.shape_time_constant_s / p.sample_period_s)))),
+      holdoff_samples_(static_cast<std::size_t>(std::ceil(p.holdoff_s / p.sample_period_s))) {}
 
 FrictionLaw LeakFreeLearner::shape() const {
     // An absolute shape (Swamee–Jain with the roughness through the recent operating point, or
@@ -44,19 +45,42 @@ void LeakFreeLearner::add(const LearnerInput& in) {
     drop_.add(x.h_in - x.h_out, w);
     phi_.add(x.phi, w);
     const double q = 0.5 * (x.q_in + x.q_out);
-    const double wr = std::max(recent_weight_, 1.0 / static_cast<double>(learnt_ + 1));
-    recent_friction_.add(x.friction, wr);
+    // The friction the law is learnt from: that of the steady-state equation on steady samples,
+    // or f̂ when the equation's constants are not given.
+    double f = x.friction;
+    if (p_.k_s2_m5 > 0.0) {
+        const double max_step = p_.max_head_rate_ms * p_.sample_period_s;
+        const bool transient = have_prev_ && (std::abs(x.h_in - prev_h_in_) > max_step ||
+                                              std::abs(x.h_out - prev_h_out_) > max_step);
+        prev_h_in_ = x.h_in;
+        prev_h_out_ = x.h_out;
+        have_prev_ = true;
+        if (transient) holdoff_left_ = holdoff_samples_;
+        if (holdoff_left_ > 0) {
+            --holdoff_left_;
+            ++learnt_;
+            return;
+        }
+        if (!(std::abs(q) > 0.0)) {
+            ++learnt_;
+            return;
+        }
+        f = (x.h_in - x.h_out) / (p_.k_s2_m5 * p_.length_m * q * std::abs(q));
+    }
+    const double wr = std::max(recent_weight_, 1.0 / static_cast<double>(steady_samples_ + 1));
+    recent_friction_.add(f, wr);
     recent_flow_.add(q, wr);
+    ++steady_samples_;
     ++learnt_;
     // The shape is chosen once a time constant of the recent operating point is in; the level
     // is learnt from then on.
     if (!shape_chosen_) {
-        if (learnt_ < shape_after_) return;
+        if (steady_samples_ < shape_after_) return;
         shape_ = shape();
         shape_chosen_ = true;
     }
     const double sh = shape_(q);
-    if (sh > 0.0) level_.add(x.friction / sh, std::max(weight_, 1.0 / static_cast<double>(level_.count() + 1)));
+    if (sh > 0.0) level_.add(f / sh, std::max(weight_, 1.0 / static_cast<double>(level_.count() + 1)));
 }
 
 void LeakFreeLearner::flush_delay() { head_ = filled_ = 0; }
@@ -73,6 +97,8 @@ void LeakFreeLearner::clear() {
     level_.clear();
     shape_ = FrictionLaw::constant_f(1.0);
     shape_chosen_ = false;
+    holdoff_left_ = steady_samples_ = 0;
+    have_prev_ = false;
     learnt_ = 0;
 }
 
@@ -87,8 +113,10 @@ LearntState LeakFreeLearner::state() const {
     s.flow = recent_flow_.count() ? recent_flow_.mean() : flow_.mean();
     s.law = shape_;
     if (s.law.kind == FrictionLaw::Kind::constant) {
-        s.law.f = friction_.mean();
-        s.law_relative_std = friction_.mean() > 0 ? friction_.stddev() / friction_.mean() : 0.0;
+        // shape ≡ 1: the level is the mean friction of the steady equation (or of f̂)
+        const EwStat& m = level_.count() ? level_ : friction_;
+        s.law.f = m.mean();
+        s.law_relative_std = m.mean() > 0 ? m.stddev() / m.mean() : 0.0;
     } else {
         s.law.scale *= level_.mean();
         s.law_relative_std = level_.mean() > 0 ? level_.stddev() / level_.mean() : 0.0;

@@ -1,20 +1,20 @@
 #include "leakd/ctl/connection.hpp"
 
+#include <cerrno>
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
 #include <poll.h>
 #include <sys/socket.h>
 #include <sys/un.h>
 #include <unistd.h>
 
-#include <cerrno>
-#include <chrono>
-#include <cstdlib>
-#include <cstring>
-
 namespace leakd::ctl {
 namespace {
 
 double now_s() {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
 }
 
 }  // namespace
@@ -44,8 +44,9 @@ Connection::Connection(const std::string& socket_path, double timeout_s) : path_
                           std::strerror(e) + hint);
     }
     const auto h = next(timeout_s);
-    if (!h) throw Unreachable("leakd at " + path_ + " sent no hello within " +
-                              std::to_string(timeout_s) + " s");
+    if (!h)
+        throw Unreachable("leakd at " + path_ + " sent no hello within " +
+                          std::to_string(timeout_s) + " s");
     if ((*h)["type"] == "refused")
         throw Unreachable("leakd at " + path_ + " refused the connection: " +
                           h->value("reason", std::string("no reason given")));
@@ -64,7 +65,8 @@ void Connection::send(const std::string& line) {
         const ssize_t n = ::send(fd_, line.data() + done, line.size() - done, MSG_NOSIGNAL);
         if (n < 0) {
             if (errno == EINTR) continue;
-            throw Unreachable("leakd at " + path_ + " closed the connection: " + std::strerror(errno));
+            throw Unreachable("leakd at " + path_ +
+                              " closed the connection: " + std::strerror(errno));
         }
         done += static_cast<std::size_t>(n);
     }

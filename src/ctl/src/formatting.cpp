@@ -27,11 +27,19 @@ std::string f(const char* format, A... args) {
     return buf;
 }
 
-std::string lps(double m3s) { return std::isfinite(m3s) ? f("%.3f L/s", m3s * 1000.0) : "-"; }
-std::string metres(double m) { return std::isfinite(m) ? f("%.3f m", m) : "-"; }
-std::string g(double v, const char* format = "%.4g") { return std::isfinite(v) ? f(format, v) : "-"; }
+std::string lps(double m3s) {
+    return std::isfinite(m3s) ? f("%.3f L/s", m3s * 1000.0) : "-";
+}
+std::string metres(double m) {
+    return std::isfinite(m) ? f("%.3f m", m) : "-";
+}
+std::string g(double v, const char* format = "%.4g") {
+    return std::isfinite(v) ? f(format, v) : "-";
+}
 
-std::string row(const char* label, const std::string& text) { return f("%-13s", label) + text + "\n"; }
+std::string row(const char* label, const std::string& text) {
+    return f("%-13s", label) + text + "\n";
+}
 
 std::string latency(const json& l) {
     if (!l.is_object() || num(l, "count") == 0) return "no cycles yet";
@@ -47,9 +55,9 @@ std::string status_table(const json& s) {
     std::string out;
     const json& d = s.value("daemon", json::object());
     const json& daq = s.value("daq", json::object());
-    out += f("leakd %s on the %s driver, pid %.0f, config %s, up %.0f s\n",
-             str(d, "version").c_str(), str(daq, "driver").c_str(), num(d, "pid"),
-             str(d, "config").c_str(), num(d, "uptime_s"));
+    out +=
+        f("leakd %s on the %s driver, pid %.0f, config %s, up %.0f s\n", str(d, "version").c_str(),
+          str(daq, "driver").c_str(), num(d, "pid"), str(d, "config").c_str(), num(d, "uptime_s"));
 
     std::string state = str(s, "state");
     const json& alarm = s.value("alarm", json());
@@ -68,8 +76,8 @@ std::string status_table(const json& s) {
                          lps(num(e, "q_out_hat_m3s")).c_str()));
     out += row("head", f("%-18s %-18s", metres(num(m, "h_in_m")).c_str(),
                          metres(num(m, "h_out_m")).c_str()));
-    out += row("residual", f("%-18s %-18s", lps(num(e, "r_in_m3s")).c_str(),
-                             lps(num(e, "r_out_m3s")).c_str()));
+    out += row("residual",
+               f("%-18s %-18s", lps(num(e, "r_in_m3s")).c_str(), lps(num(e, "r_out_m3s")).c_str()));
     const json& det = s.value("detector", json::object());
     const bool frozen = std::isfinite(num(det, "friction_frozen"));
     out += row("detector", f("phi = %s (alarm below %s), friction %s%s", g(num(det, "phi")).c_str(),
@@ -90,12 +98,11 @@ std::string status_table(const json& s) {
     }
     std::string sig;
     const json signals = s.value("signals", json::object());
-    for (const auto& [name, st] : signals.items())
-    {
+    for (const char* name : {"q_in", "q_out", "h_in", "h_out"}) {  // the channels' order
         if (!sig.empty()) sig += ", ";
         sig += name;
         sig += ' ';
-        sig += st.is_string() ? st.get<std::string>() : std::string("?");
+        sig += str(signals, name);
     }
     out += row("signals", sig);
     std::string valves;
@@ -112,15 +119,14 @@ std::string status_table(const json& s) {
                                                          : "; valve tests not allowed"));
     const json& loop = s.value("loop", json::object());
     const json& rt = loop.value("rt", json::object());
-    std::string sched = loop.value("simulated_clock", false)
-                            ? std::string("simulated clock")
+    std::string sched = loop.value("simulated_clock", false) ? std::string("simulated clock")
                         : rt.value("fifo", false)
                             ? f("SCHED_FIFO %.0f%s", num(rt, "priority"),
                                 rt.value("memory_locked", false) ? ", memory locked" : "")
                             : std::string("normal scheduling (no real-time privilege)");
-    out += row("loop", f("period %g s, %s; %.0f missed deadlines, %.0f DAQ failures",
-                         num(loop, "period_s"), sched.c_str(), num(loop, "deadline_misses"),
-                         num(loop, "daq_failures")));
+    out += row("loop",
+               f("period %g s, %s; %.0f missed deadlines, %.0f DAQ failures", num(loop, "period_s"),
+                 sched.c_str(), num(loop, "deadline_misses"), num(loop, "daq_failures")));
     out += row("wake-up", latency(loop.value("wake_latency_us", json())));
     out += row("cycle time", latency(loop.value("cycle_time_us", json())));
     const json& rec = s.value("recording", json::object());
@@ -138,7 +144,8 @@ std::string watch_line(const json& e) {
     std::string valves;
     const json valve_map = e.value("valves", json::object());
     for (const auto& [name, pct] : valve_map.items())
-        if (pct.is_number() && pct.get<double>() > 0.0) valves += f("  %s %.0f%%", name.c_str(), pct.get<double>());
+        if (pct.is_number() && pct.get<double>() > 0.0)
+            valves += f("  %s %.0f%%", name.c_str(), pct.get<double>());
     return f("t %9.1f s  %-10s  Qin %s  Qout %s  Hin %s  Hout %s  phi %s / %s (%s)  f %s%s",
              num(e, "t_s"), str(e, "state").c_str(), lps(num(e, "q_in_m3s")).c_str(),
              lps(num(e, "q_out_m3s")).c_str(), metres(num(e, "h_in_m")).c_str(),
@@ -158,6 +165,9 @@ std::string event_line(const json& m) {
         return f(">> t %9.1f s  ISOLATED: %.2f m equivalent (%.2f m real) +- %.2f m, leak %s", t,
                  num(m, "position_m"), num(m, "position_real_m"), num(m, "position_std_m"),
                  lps(num(m, "leak_flow_m3s")).c_str());
+    if (type == "state" && str(m, "previous") == str(m, "state"))
+        return f(">> t %9.1f s  state %s (%s)", t, str(m, "state").c_str(),
+                 str(m, "reason", "").c_str());
     if (type == "state")
         return f(">> t %9.1f s  state %s -> %s%s%s", t, str(m, "previous").c_str(),
                  str(m, "state").c_str(), str(m, "reason", "").empty() ? "" : ": ",
@@ -173,7 +183,8 @@ std::string event_line(const json& m) {
                      : "");
     if (type == "acknowledged") return f(">> t %9.1f s  alarm acknowledged", t);
     if (type == "rearmed") return f(">> t %9.1f s  alarm re-armed", t);
-    if (type == "log") return f(">> log %s: %s", str(m, "level").c_str(), str(m, "message").c_str());
+    if (type == "log")
+        return f(">> log %s: %s", str(m, "level").c_str(), str(m, "message").c_str());
     if (type == "dropped")
         return f(">> %.0f messages dropped (this terminal reads too slowly)", num(m, "count"));
     return "";

@@ -2,12 +2,11 @@
 // Exit codes: 0 success; 1 leakd answered with an error (printed), or `watch --until` did not
 // see the state in time; 2 bad usage; 3 leakd is not reachable (the message names the socket).
 
-#include <signal.h>
-
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <signal.h>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -23,16 +22,20 @@ using leakd::ctl::Connection;
 using leakd::ctl::Unreachable;
 
 std::atomic<bool> g_interrupted{false};
-extern "C" void on_interrupt(int) { g_interrupted = true; }
+extern "C" void on_interrupt(int) {
+    g_interrupted = true;
+}
 
 double wall_s() {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
 }
 
 /// Prints a reply's error and gives the exit code.
 int reply_code(const json& reply) {
     if (reply.value("ok", false)) return 0;
-    std::fprintf(stderr, "leakctl: leakd refused: %s\n", reply.value("error", std::string("(no reason)")).c_str());
+    std::fprintf(stderr, "leakctl: leakd refused: %s\n",
+                 reply.value("error", std::string("(no reason)")).c_str());
     return 1;
 }
 
@@ -40,12 +43,15 @@ int do_status(Connection& c, bool as_json, bool histogram, double timeout) {
     const json r = c.request(protocol::StatusCommand{histogram}, timeout);
     if (const int rc = reply_code(r)) return rc;
     const json& s = r["result"];
-    if (as_json) std::printf("%s\n", s.dump().c_str());
-    else std::fputs(leakd::ctl::status_table(s).c_str(), stdout);
+    if (as_json)
+        std::printf("%s\n", s.dump().c_str());
+    else
+        std::fputs(leakd::ctl::status_table(s).c_str(), stdout);
     return 0;
 }
 
-int do_watch(Connection& c, bool as_json, const std::string& until, double max_time, double timeout) {
+int do_watch(Connection& c, bool as_json, const std::string& until, double max_time,
+             double timeout) {
     // About one estimate a wall second: fewer when the clock is simulated (the terminal shows
     // the latest once a second anyway).
     const double period = c.hello().value("sample_period_s", 0.118);
@@ -64,7 +70,8 @@ int do_watch(Connection& c, bool as_json, const std::string& until, double max_t
     for (;;) {
         if (g_interrupted) return 0;
         if (max_time > 0 && wall_s() - start > max_time) {
-            if (!latest.is_null() && !as_json) std::printf("%s\n", leakd::ctl::watch_line(latest).c_str());
+            if (!latest.is_null() && !as_json)
+                std::printf("%s\n", leakd::ctl::watch_line(latest).c_str());
             std::fprintf(stderr, "leakctl: watch: %s not reached within %g s\n",
                          until.empty() ? "the end" : until.c_str(), max_time);
             return until.empty() ? 0 : 1;
@@ -84,7 +91,8 @@ int do_watch(Connection& c, bool as_json, const std::string& until, double max_t
             const bool state_msg = type == "state" || type == "estimate";
             if (!until.empty() && state_msg && m->value("state", "") == until) {
                 if (!as_json) {
-                    if (!latest.is_null()) std::printf("%s\n", leakd::ctl::watch_line(latest).c_str());
+                    if (!latest.is_null())
+                        std::printf("%s\n", leakd::ctl::watch_line(latest).c_str());
                     std::printf("leakctl: %s reached at t = %.1f s\n", until.c_str(),
                                 m->value("t_s", 0.0));
                 }
@@ -100,7 +108,8 @@ int do_watch(Connection& c, bool as_json, const std::string& until, double max_t
     }
 }
 
-int do_valve(Connection& c, const std::string& valve, double percent, double duration, double timeout) {
+int do_valve(Connection& c, const std::string& valve, double percent, double duration,
+             double timeout) {
     protocol::ValveCommand v;
     v.valve = valve;
     v.open_percent = percent;
@@ -109,11 +118,11 @@ int do_valve(Connection& c, const std::string& valve, double percent, double dur
     if (const int rc = reply_code(r)) return rc;
     const json& res = r["result"];
     if (percent > 0) {
-        std::printf("%s opening to %g %% at t = %.1f s for %g s%s; it closes itself at t = %.1f s\n",
-                    valve.c_str(), percent, res.value("applied_t_s", 0.0),
-                    res.value("duration_s", 0.0),
-                    res.value("capped", false) ? " (capped by daemon.valve_tests.max_duration_s)" : "",
-                    res.value("expires_t_s", 0.0));
+        std::printf(
+            "%s opening to %g %% at t = %.1f s for %g s%s; it closes itself at t = %.1f s\n",
+            valve.c_str(), percent, res.value("applied_t_s", 0.0), res.value("duration_s", 0.0),
+            res.value("capped", false) ? " (capped by daemon.valve_tests.max_duration_s)" : "",
+            res.value("expires_t_s", 0.0));
     } else {
         std::printf("%s closing at t = %.1f s\n", valve == "all" ? "all valves" : valve.c_str(),
                     res.value("applied_t_s", 0.0));
@@ -135,14 +144,17 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     std::string socket;
     double timeout = 10.0;
-    app.add_option("--socket", socket, "leakd's socket (default $LEAKD_SOCKET or " +
-                                           std::string(protocol::default_socket_path) + ")");
-    app.add_option("--timeout", timeout, "seconds to wait for leakd's reply")->check(CLI::PositiveNumber);
+    app.add_option("--socket", socket,
+                   "leakd's socket (default $LEAKD_SOCKET or " +
+                       std::string(protocol::default_socket_path) + ")");
+    app.add_option("--timeout", timeout, "seconds to wait for leakd's reply")
+        ->check(CLI::PositiveNumber);
 
     bool as_json = false, histogram = false;
     auto* status = app.add_subcommand("status", "the state, signals, estimates and loop health");
     status->add_flag("--json", as_json, "the status as one JSON object");
-    status->add_flag("--histogram", histogram, "include the latency histograms' bins (with --json)");
+    status->add_flag("--histogram", histogram,
+                     "include the latency histograms' bins (with --json)");
 
     bool watch_json = false;
     std::string until;
@@ -151,7 +163,9 @@ int main(int argc, char** argv) {
     watch->add_flag("--json", watch_json, "stream the events as JSON lines");
     watch->add_option("--until", until, "exit 0 once the state is this one (e.g. ISOLATED)")
         ->check(CLI::IsMember({"STARTING", "MONITORING", "LEAK", "ISOLATED", "FAULT"}));
-    watch->add_option("--max-time", max_time, "give up after this many seconds (exit 1 with --until)")
+    watch
+        ->add_option("--max-time", max_time,
+                     "give up after this many seconds (exit 1 with --until)")
         ->check(CLI::PositiveNumber);
 
     auto* valve = app.add_subcommand("valve", "open or close a leak-test valve");
@@ -160,14 +174,16 @@ int main(int argc, char** argv) {
     double percent = 100.0, duration = 0.0;
     auto* vopen = valve->add_subcommand("open", "open a valve for a while (a simulated leak)");
     vopen->add_option("valve", open_name, "the valve, e.g. V-1")->required();
-    vopen->add_option("--percent", percent, "opening, 0-100 (default 100)")->check(CLI::Range(0.0, 100.0));
+    vopen->add_option("--percent", percent, "opening, 0-100 (default 100)")
+        ->check(CLI::Range(0.0, 100.0));
     vopen->add_option("--for", duration, "seconds until it closes itself (default: the config's)")
         ->check(CLI::PositiveNumber);
     auto* vclose = valve->add_subcommand("close", "close a valve, or all of them");
     vclose->add_option("valve", close_name, "the valve, e.g. V-1, or all")->required();
 
     auto* ack = app.add_subcommand("ack", "acknowledge the leak alarm (it stays raised)");
-    auto* rearm = app.add_subcommand("rearm", "clear the leak alarm after repair: warm-up, then MONITORING");
+    auto* rearm =
+        app.add_subcommand("rearm", "clear the leak alarm after repair: warm-up, then MONITORING");
 
     try {
         app.parse(argc, argv);
@@ -192,10 +208,11 @@ int main(int argc, char** argv) {
         if (watch->parsed()) return do_watch(c, watch_json, until, max_time, timeout);
         if (vopen->parsed()) return do_valve(c, open_name, percent, duration, timeout);
         if (vclose->parsed()) return do_valve(c, close_name, 0.0, 0.0, timeout);
-        if (ack->parsed()) return do_simple(c, protocol::AckCommand{}, "alarm acknowledged", timeout);
+        if (ack->parsed())
+            return do_simple(c, protocol::AckCommand{}, "alarm acknowledged", timeout);
         if (rearm->parsed())
-            return do_simple(c, protocol::RearmCommand{}, "alarm re-armed (warm-up, then MONITORING)",
-                             timeout);
+            return do_simple(c, protocol::RearmCommand{},
+                             "alarm re-armed (warm-up, then MONITORING)", timeout);
     } catch (const Unreachable& e) {
         std::fprintf(stderr, "leakctl: %s\n", e.what());
         return 3;

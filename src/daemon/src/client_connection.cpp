@@ -1,11 +1,10 @@
 #include "leakd/daemon/client_connection.hpp"
 
-#include <sys/socket.h>
-#include <unistd.h>
-
 #include <array>
 #include <cerrno>
 #include <cstring>
+#include <sys/socket.h>
+#include <unistd.h>
 
 namespace leakd::daemon {
 
@@ -34,7 +33,8 @@ ClientConnection::ReadStatus ClientConnection::read_available(std::size_t budget
         std::size_t start = 0;
         const std::size_t len = static_cast<std::size_t>(n);
         while (start < len) {
-            const char* nl = static_cast<const char*>(std::memchr(buf.data() + start, '\n', len - start));
+            const char* nl =
+                static_cast<const char*>(std::memchr(buf.data() + start, '\n', len - start));
             const std::size_t end = nl ? static_cast<std::size_t>(nl - buf.data()) : len;
             if (discarding_) {
                 discarded_ += end - start;
@@ -87,8 +87,8 @@ void ClientConnection::maybe_tell_dropped(double t_s) {
 bool ClientConnection::flush() {
     while (!queue_.empty()) {
         const std::string& m = queue_.front();
-        const ssize_t n =
-            ::send(fd_, m.data() + front_sent_, m.size() - front_sent_, MSG_DONTWAIT | MSG_NOSIGNAL);
+        const ssize_t n = ::send(fd_, m.data() + front_sent_, m.size() - front_sent_,
+                                 MSG_DONTWAIT | MSG_NOSIGNAL);
         if (n < 0) {
             if (errno == EINTR) continue;
             if (errno == EAGAIN || errno == EWOULDBLOCK) return true;

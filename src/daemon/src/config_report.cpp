@@ -51,8 +51,8 @@ std::string describe_config(const common::Config& c) {
         const auto& in = d.input(ch);
         const char* unit = (ch == core::Channel::q_in || ch == core::Channel::q_out) ? "m3/s" : "m";
         out += line("  %-6s %-4d %-12s %-14s %-14s", std::string(core::channel_name(ch)).c_str(),
-                    in.channel, (g(in.volts_per_ma) + " V/mA").c_str(), (g(in.at_4ma) + " " + unit).c_str(),
-                    (g(in.at_20ma) + " " + unit).c_str());
+                    in.channel, (g(in.volts_per_ma) + " V/mA").c_str(),
+                    (g(in.at_4ma) + " " + unit).c_str(), (g(in.at_20ma) + " " + unit).c_str());
     }
     out += line("  NAMUR NE 43: failed below %g mA or above %g mA, measurement %g..%g mA",
                 d.namur.open_loop_below_ma, d.namur.short_above_ma, d.namur.measure_min_ma,
@@ -79,21 +79,22 @@ std::string describe_config(const common::Config& c) {
         if (!cpus.empty()) cpus += ',';
         cpus += std::to_string(cpu);
     }
-    out += line("  real time: SCHED_FIFO %d%s, CPUs %s, memory %s; safe outputs after %d missed "
-                "deadlines or %d failed DAQ cycles",
-                dm.rt.priority, dm.rt.required ? " (required)" : "",
-                cpus.empty() ? "any" : cpus.c_str(), dm.rt.lock_memory ? "locked" : "not locked",
-                dm.rt.max_consecutive_misses, d.max_consecutive_failures);
+    out += line(
+        "  real time: SCHED_FIFO %d%s, CPUs %s, memory %s; safe outputs after %d missed "
+        "deadlines or %d failed DAQ cycles",
+        dm.rt.priority, dm.rt.required ? " (required)" : "", cpus.empty() ? "any" : cpus.c_str(),
+        dm.rt.lock_memory ? "locked" : "not locked", dm.rt.max_consecutive_misses,
+        d.max_consecutive_failures);
     out += line("  clients: at most %d, lines up to %lld bytes, %d queued messages each",
                 dm.clients.max_clients, static_cast<long long>(dm.clients.max_line_bytes),
                 dm.clients.queue_messages);
     const auto& r = c.recording;
     if (r.enabled)
-        out += line("recording: %s, a new file past %lld bytes or %g s, flushed every %g s%s",
-                    r.dir.c_str(), static_cast<long long>(r.max_file_bytes), r.max_file_age_s,
-                    r.flush_period_s,
-                    r.max_files > 0 ? (", " + std::to_string(r.max_files) + " files kept").c_str()
-                                    : "");
+        out += line(
+            "recording: %s, a new file past %lld bytes or %g s, flushed every %g s%s",
+            r.dir.c_str(), static_cast<long long>(r.max_file_bytes), r.max_file_age_s,
+            r.flush_period_s,
+            r.max_files > 0 ? (", " + std::to_string(r.max_files) + " files kept").c_str() : "");
     else
         out += "recording: off\n";
     return out;

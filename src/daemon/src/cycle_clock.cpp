@@ -4,7 +4,9 @@
 
 namespace leakd::daemon {
 
-void CycleClock::start() noexcept { deadline_ns_ = now_ns() + period_ns_; }
+void CycleClock::start() noexcept {
+    deadline_ns_ = now_ns() + period_ns_;
+}
 
 std::int64_t CycleClock::wait() noexcept {
     if (simulated_) return 0;

@@ -1,11 +1,10 @@
 #include "leakd/daemon/daemon.hpp"
 
+#include <cstdio>
 #include <signal.h>
+#include <stdexcept>
 #include <sys/eventfd.h>
 #include <unistd.h>
-
-#include <cstdio>
-#include <stdexcept>
 
 #include <spdlog/spdlog.h>
 
@@ -43,7 +42,8 @@ int Daemon::run() {
     // signals reach only the supervisor's signalfd (never the real-time thread).
     sigset_t mask;
     sigemptyset(&mask);
-    for (int s : {SIGTERM, SIGINT, SIGHUP}) sigaddset(&mask, s);
+    for (int s : {SIGTERM, SIGINT, SIGHUP})
+        sigaddset(&mask, s);
     pthread_sigmask(SIG_BLOCK, &mask, nullptr);
     ::signal(SIGPIPE, SIG_IGN);
 
@@ -114,12 +114,15 @@ int Daemon::run() {
     RtThread rt(*loop, config.daemon.rt, !options_.simulated_clock);
     const RtSetup& setup = rt.setup();
     for (const auto& p : setup.problems) {
-        if (setup.refused) spdlog::critical("real time: {}", p);
-        else spdlog::warn("real time: {}; running with normal scheduling", p);
+        if (setup.refused)
+            spdlog::critical("real time: {}", p);
+        else
+            spdlog::warn("real time: {}; running with normal scheduling", p);
     }
     if (setup.refused) {
-        spdlog::critical("daemon.rt.required is true: refusing to run without real-time "
-                         "scheduling and locked memory");
+        spdlog::critical(
+            "daemon.rt.required is true: refusing to run without real-time "
+            "scheduling and locked memory");
         daq->deactivate(loop->outputs().safe());
         return 1;
     }

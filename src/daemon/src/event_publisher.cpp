@@ -15,8 +15,7 @@ std::string state_reason(const Snapshot& s, core::EngineState previous) {
     if (e.state == core::EngineState::fault) {
         std::string why = "failed signal:";
         for (std::size_t i = 0; i < core::channel_count; ++i)
-            if (e.status[i] != core::ChannelStatus::ok)
-            {
+            if (e.status[i] != core::ChannelStatus::ok) {
                 why += ' ';
                 why += core::channel_name(static_cast<core::Channel>(i));
                 why += ' ';
@@ -51,7 +50,8 @@ void EventPublisher::events(const Snapshot& s, std::vector<Event>& out) {
     if (e.events & core::event::alarm) emit(bit(Topic::alarm), protocol::alarm_event(e));
     if (e.events & core::event::isolated)
         emit(bit(Topic::alarm) | bit(Topic::isolation), protocol::isolation_event(e));
-    if (e.events & core::event::acknowledged) emit(bit(Topic::alarm), protocol::acknowledged_event(e));
+    if (e.events & core::event::acknowledged)
+        emit(bit(Topic::alarm), protocol::acknowledged_event(e));
     if (e.events & core::event::rearmed) emit(bit(Topic::alarm), protocol::rearmed_event(e));
 
     for (std::size_t i = 0; i < core::channel_count; ++i) {
@@ -59,13 +59,15 @@ void EventPublisher::events(const Snapshot& s, std::vector<Event>& out) {
         const auto name = core::channel_name(static_cast<core::Channel>(i));
         const bool active = e.status[i] != core::ChannelStatus::ok;
         emit(bit(Topic::fault),
-             protocol::fault_event(name, core::status_name(active ? e.status[i] : status_[i]), active));
+             protocol::fault_event(name, core::status_name(active ? e.status[i] : status_[i]),
+                                   active));
         status_[i] = e.status[i];
     }
     if (s.safe_reason != safe_) {
         const bool active = s.safe_reason != SafeReason::none;
-        emit(bit(Topic::fault),
-             protocol::fault_event("daq", safe_reason_name(active ? s.safe_reason : safe_), active));
+        emit(
+            bit(Topic::fault),
+            protocol::fault_event("daq", safe_reason_name(active ? s.safe_reason : safe_), active));
         safe_ = s.safe_reason;
     }
     if (e.state != state_) {
@@ -74,9 +76,9 @@ void EventPublisher::events(const Snapshot& s, std::vector<Event>& out) {
     }
     for (std::size_t i = 0; i < s.valve_count && i < valves_.size(); ++i) {
         if (s.valve_change[i] == ValveChange::none) continue;
-        emit(bit(Topic::valve), protocol::valve_event(valves_[i], s.valve_percent[i],
-                                                      s.valve_expires_t_s[i],
-                                                      valve_change_name(s.valve_change[i])));
+        emit(bit(Topic::valve),
+             protocol::valve_event(valves_[i], s.valve_percent[i], s.valve_expires_t_s[i],
+                                   valve_change_name(s.valve_change[i])));
     }
 }
 

@@ -4,13 +4,16 @@
 
 namespace leakd::daemon {
 
-LatencyHistogram::LatencyHistogram(int bins) : bins_(static_cast<std::size_t>(bins < 1 ? 1 : bins)) {
-    for (auto& b : bins_) b.store(0, std::memory_order_relaxed);
+LatencyHistogram::LatencyHistogram(int bins)
+    : bins_(static_cast<std::size_t>(bins < 1 ? 1 : bins)) {
+    for (auto& b : bins_)
+        b.store(0, std::memory_order_relaxed);
 }
 
 std::vector<std::uint64_t> LatencyHistogram::bins() const {
     std::vector<std::uint64_t> out(bins_.size());
-    for (std::size_t i = 0; i < bins_.size(); ++i) out[i] = bins_[i].load(std::memory_order_relaxed);
+    for (std::size_t i = 0; i < bins_.size(); ++i)
+        out[i] = bins_[i].load(std::memory_order_relaxed);
     return out;
 }
 
@@ -32,7 +35,8 @@ LatencySummary LatencyHistogram::summary() const {
 
 double percentile_us(const std::vector<std::uint64_t>& bins, std::uint64_t overflows, double p) {
     std::uint64_t total = overflows;
-    for (auto c : bins) total += c;
+    for (auto c : bins)
+        total += c;
     if (total == 0) return 0.0;
     // The rank of the p-th sample, 1-based: the smallest r with r >= p·total.
     const auto rank = static_cast<std::uint64_t>(std::ceil(p * static_cast<double>(total)));

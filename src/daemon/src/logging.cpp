@@ -1,9 +1,8 @@
 #include "leakd/daemon/logging.hpp"
 
-#include <sys/stat.h>
-
 #include <cstdio>
 #include <cstdlib>
+#include <sys/stat.h>
 
 #include <spdlog/sinks/base_sink.h>
 #include <spdlog/sinks/basic_file_sink.h>
@@ -16,10 +15,10 @@ namespace {
 
 /// Copies every message into the tap (the socket's log topic).
 class TapSink final : public spdlog::sinks::base_sink<std::mutex> {
-public:
+  public:
     explicit TapSink(std::shared_ptr<LogTap> tap) : tap_(std::move(tap)) {}
 
-protected:
+  protected:
     void sink_it_(const spdlog::details::log_msg& msg) override {
         const auto level = spdlog::level::to_string_view(msg.level);
         tap_->push({std::string(level.data(), level.size()),
@@ -27,7 +26,7 @@ protected:
     }
     void flush_() override {}
 
-private:
+  private:
     std::shared_ptr<LogTap> tap_;
 };
 
@@ -63,13 +62,17 @@ Logging::Logging(const common::DaemonConfig& config, std::shared_ptr<LogTap> tap
     build(config);
 }
 
-void Logging::reopen(const common::DaemonConfig& config) { build(config); }
+void Logging::reopen(const common::DaemonConfig& config) {
+    build(config);
+}
 
 void Logging::build(const common::DaemonConfig& config) {
     std::vector<spdlog::sink_ptr> sinks;
     journald_ = stderr_is_journal();
-    if (journald_) sinks.push_back(std::make_shared<spdlog::sinks::systemd_sink_mt>("leakd"));
-    else sinks.push_back(std::make_shared<spdlog::sinks::stderr_sink_mt>());
+    if (journald_)
+        sinks.push_back(std::make_shared<spdlog::sinks::systemd_sink_mt>("leakd"));
+    else
+        sinks.push_back(std::make_shared<spdlog::sinks::stderr_sink_mt>());
     std::string file_problem;
     if (!config.log_file.empty()) {
         try {
@@ -82,8 +85,10 @@ void Logging::build(const common::DaemonConfig& config) {
     auto logger = std::make_shared<spdlog::logger>("leakd", sinks.begin(), sinks.end());
     logger->set_level(spdlog::level::from_str(config.log_level));
     // journald stamps each message itself; stderr and the file get a time and level.
-    if (journald_) sinks.front()->set_pattern("%v");
-    else sinks.front()->set_pattern("%Y-%m-%d %H:%M:%S.%e %l: %v");
+    if (journald_)
+        sinks.front()->set_pattern("%v");
+    else
+        sinks.front()->set_pattern("%Y-%m-%d %H:%M:%S.%e %l: %v");
     if (sinks.size() > 1 && !config.log_file.empty() && file_problem.empty())
         sinks[1]->set_pattern("%Y-%m-%d %H:%M:%S.%e %l: %v");
     logger->flush_on(spdlog::level::info);

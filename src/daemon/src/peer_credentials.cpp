@@ -1,11 +1,10 @@
 #include "leakd/daemon/peer_credentials.hpp"
 
+#include <algorithm>
+#include <cerrno>
 #include <grp.h>
 #include <sys/socket.h>
 #include <unistd.h>
-
-#include <algorithm>
-#include <cerrno>
 
 namespace leakd::daemon {
 

@@ -1,25 +1,24 @@
 #include "leakd/daemon/recorder.hpp"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstring>
 #include <ctime>
+#include <fcntl.h>
 #include <filesystem>
 #include <stdexcept>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "leakd/core/sample.hpp"
 
 namespace leakd::daemon {
 namespace {
 
-constexpr std::size_t flush_bytes = 1 << 20;     // write early past 1 MiB (simulated clock)
-constexpr std::size_t max_buffer = 64u << 20;    // what is kept while the disk refuses
+constexpr std::size_t flush_bytes = 1 << 20;   // write early past 1 MiB (simulated clock)
+constexpr std::size_t max_buffer = 64u << 20;  // what is kept while the disk refuses
 
 void put(std::string& out, double v) {
     if (!std::isfinite(v)) return;  // an empty cell: no value
@@ -45,7 +44,9 @@ double monotonic_s() {
 Recorder::Recorder(common::RecordingConfig config, std::vector<std::string> valves)
     : config_(std::move(config)), format_(std::move(valves)) {}
 
-Recorder::~Recorder() { close(); }
+Recorder::~Recorder() {
+    close();
+}
 
 std::string Recorder::header() const {
     std::string h = format_.header();
@@ -111,13 +112,15 @@ void Recorder::prune() {
     }
     std::sort(files.begin(), files.end());
     const auto keep = static_cast<std::size_t>(config_.max_files - 1);  // and the current one
-    for (std::size_t i = 0; i + keep < files.size(); ++i) std::filesystem::remove(files[i].second, ec);
+    for (std::size_t i = 0; i + keep < files.size(); ++i)
+        std::filesystem::remove(files[i].second, ec);
 }
 
 void Recorder::append(const Snapshot& s) {
     if (!config_.enabled) return;
-    if (fd_ >= 0 && (file_bytes_ + buffer_.size() >= static_cast<std::uint64_t>(config_.max_file_bytes) ||
-                     now_wall_s_ - opened_wall_s_ >= config_.max_file_age_s))
+    if (fd_ >= 0 &&
+        (file_bytes_ + buffer_.size() >= static_cast<std::uint64_t>(config_.max_file_bytes) ||
+         now_wall_s_ - opened_wall_s_ >= config_.max_file_age_s))
         reopen();
     if (buffer_.size() > max_buffer) {
         ++rows_lost_;
@@ -128,10 +131,14 @@ void Recorder::append(const Snapshot& s) {
     // column says why.
     core::Sample sample = s.sample;
     for (std::size_t i = 0; i < core::channel_count; ++i) {
-        double* v = i == 0 ? &sample.q_in_m3s : i == 1 ? &sample.q_out_m3s
-                  : i == 2 ? &sample.h_in_m : &sample.h_out_m;
-        if (std::isfinite(*v)) last_value_[i] = *v;
-        else *v = last_value_[i];
+        double* v = i == 0   ? &sample.q_in_m3s
+                    : i == 1 ? &sample.q_out_m3s
+                    : i == 2 ? &sample.h_in_m
+                             : &sample.h_out_m;
+        if (std::isfinite(*v))
+            last_value_[i] = *v;
+        else
+            *v = last_value_[i];
     }
     format_.append_row(sample, s.ma, s.estimate,
                        std::span<const double>(s.valve_percent.data(), s.valve_count), buffer_);

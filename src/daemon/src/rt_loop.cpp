@@ -130,8 +130,10 @@ void RtLoop::read_inputs(Snapshot& s) noexcept {
         return;
     }
     ++failures_total_;
-    if (r.status == hal::IoStatus::device_lost) enter_safe(SafeReason::device_lost);
-    else if (++consecutive_failures_ >= max_failures_) enter_safe(SafeReason::daq_failures);
+    if (r.status == hal::IoStatus::device_lost)
+        enter_safe(SafeReason::device_lost);
+    else if (++consecutive_failures_ >= max_failures_)
+        enter_safe(SafeReason::daq_failures);
 }
 
 void RtLoop::apply_commands(Snapshot& s) noexcept {
@@ -173,8 +175,10 @@ void RtLoop::write_outputs(Snapshot& s) noexcept {
     // A failed write counts like a failed read: the outputs cannot be trusted either.
     if (s.read_status == hal::IoStatus::ok) {
         ++failures_total_;
-        if (r.status == hal::IoStatus::device_lost) enter_safe(SafeReason::device_lost);
-        else if (++consecutive_failures_ >= max_failures_) enter_safe(SafeReason::daq_failures);
+        if (r.status == hal::IoStatus::device_lost)
+            enter_safe(SafeReason::device_lost);
+        else if (++consecutive_failures_ >= max_failures_)
+            enter_safe(SafeReason::daq_failures);
     }
 }
 

@@ -1,13 +1,12 @@
 #include "leakd/daemon/rt_thread.hpp"
 
 #include <alloca.h>
-#include <pthread.h>
-#include <sched.h>
-#include <sys/mman.h>
-
 #include <cerrno>
 #include <cstring>
 #include <future>
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
 
 namespace leakd::daemon {
 
@@ -22,7 +21,8 @@ void prefault_stack(std::size_t bytes) noexcept {
     if (bytes == 0) return;
     // Touching every page makes the kernel map it now, not on the first deep call in a cycle.
     auto* p = static_cast<volatile char*>(alloca(bytes));
-    for (std::size_t i = 0; i < bytes; i += 4096) p[i] = 0;
+    for (std::size_t i = 0; i < bytes; i += 4096)
+        p[i] = 0;
     p[bytes - 1] = 0;
 }
 
@@ -34,10 +34,13 @@ RtSetup set_up_this_thread(const common::RtConfig& c, bool realtime) {
     if (!c.cpus.empty()) {
         cpu_set_t set;
         CPU_ZERO(&set);
-        for (int cpu : c.cpus) CPU_SET(cpu, &set);
+        for (int cpu : c.cpus)
+            CPU_SET(cpu, &set);
         const int rc = pthread_setaffinity_np(pthread_self(), sizeof set, &set);
-        if (rc == 0) s.affinity = true;
-        else s.problems.push_back(std::string("CPU affinity not set: ") + std::strerror(rc));
+        if (rc == 0)
+            s.affinity = true;
+        else
+            s.problems.push_back(std::string("CPU affinity not set: ") + std::strerror(rc));
     }
     if (!realtime) return s;
 
@@ -79,7 +82,9 @@ RtThread::RtThread(RtLoop& loop, const common::RtConfig& config, bool realtime) 
     if (setup_.refused) join();
 }
 
-RtThread::~RtThread() { join(); }
+RtThread::~RtThread() {
+    join();
+}
 
 void RtThread::join() {
     if (!thread_.joinable()) return;

@@ -1,8 +1,7 @@
 #include "leakd/daemon/status_report.hpp"
 
-#include <unistd.h>
-
 #include <cmath>
+#include <unistd.h>
 
 #include "leakd/daemon/event_publisher.hpp"
 
@@ -14,10 +13,11 @@ using protocol::number;
 
 json latency(const LatencyHistogram& h, bool bins) {
     const LatencySummary s = h.summary();
-    json j = {{"count", s.count},     {"min", s.min_us},   {"avg", s.avg_us},
-              {"max", s.max_us},      {"p50", s.p50_us},   {"p99", s.p99_us},
-              {"p999", s.p999_us},    {"overflows", s.overflows},
-              {"bin_us", 1},          {"bins_total", h.bin_count()}};
+    json j = {{"count", s.count},  {"min", s.min_us},
+              {"avg", s.avg_us},   {"max", s.max_us},
+              {"p50", s.p50_us},   {"p99", s.p99_us},
+              {"p999", s.p999_us}, {"overflows", s.overflows},
+              {"bin_us", 1},       {"bins_total", h.bin_count()}};
     if (bins) {
         // Only the non-empty bins, as [µs, count] pairs (cyclictest's histogram, sparse).
         json list = json::array();
@@ -149,12 +149,10 @@ json status_report(const StatusSources& s, bool with_histograms) {
                     {"max", s.config.daemon.clients.max_clients},
                     {"served", s.clients_served},
                     {"messages_dropped", s.messages_dropped}};
-    r["recording"] = {{"enabled", s.recorder.enabled()},
-                      {"path", s.recorder.path()},
-                      {"rows", s.recorder.rows()},
-                      {"file_bytes", s.recorder.file_bytes()},
-                      {"rows_lost", s.recorder.rows_lost()},
-                      {"error", s.recorder.last_error()}};
+    r["recording"] = {
+        {"enabled", s.recorder.enabled()},     {"path", s.recorder.path()},
+        {"rows", s.recorder.rows()},           {"file_bytes", s.recorder.file_bytes()},
+        {"rows_lost", s.recorder.rows_lost()}, {"error", s.recorder.last_error()}};
     r["daemon"] = {{"version", LEAKD_VERSION},
                    {"pid", static_cast<long>(::getpid())},
                    {"config", s.config.path},

@@ -1,18 +1,17 @@
 #include "leakd/daemon/supervisor.hpp"
 
-#include <signal.h>
-#include <sys/epoll.h>
-#include <sys/signalfd.h>
-#include <sys/socket.h>
-#include <sys/timerfd.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <signal.h>
 #include <stdexcept>
+#include <sys/epoll.h>
+#include <sys/signalfd.h>
+#include <sys/socket.h>
+#include <sys/timerfd.h>
 #include <thread>
+#include <unistd.h>
 
 #include <spdlog/spdlog.h>
 
@@ -27,8 +26,8 @@ using protocol::json;
 
 /// Tags in epoll_event.data.u64 for the fixed descriptors; clients use their id (>= 16).
 constexpr std::uint64_t tag_listener = 1, tag_signal = 2, tag_timer = 3, tag_control = 4;
-constexpr std::size_t read_budget = 256 * 1024;       // per client per wake-up: fairness
-constexpr double max_drain_s = 0.005;  // per tick: the socket is served in between
+constexpr std::size_t read_budget = 256 * 1024;  // per client per wake-up: fairness
+constexpr double max_drain_s = 0.005;            // per tick: the socket is served in between
 
 std::string fmt_number(double v) {
     char buf[32];
@@ -65,9 +64,10 @@ Supervisor::Supervisor(common::Config config, Overrides overrides, RtLoop& loop,
         valves_.push_back(loop_.outputs().output(i).valve);
     operator_gid_ = group_id(config_.daemon.operator_group);
     if (!operator_gid_)
-        spdlog::warn("operator group '{}' (daemon.operator_group) does not exist: only root may "
-                     "send valve, ack and rearm commands",
-                     config_.daemon.operator_group);
+        spdlog::warn(
+            "operator group '{}' (daemon.operator_group) does not exist: only root may "
+            "send valve, ack and rearm commands",
+            config_.daemon.operator_group);
     start_wall_s_ = monotonic_s();
     running_sections_ = restart_sections(config_.path);
 }
@@ -78,9 +78,13 @@ Supervisor::~Supervisor() {
         if (fd >= 0) ::close(fd);
 }
 
-void Supervisor::open_socket() { listener_ = std::make_unique<UnixListener>(config_.daemon.socket); }
+void Supervisor::open_socket() {
+    listener_ = std::make_unique<UnixListener>(config_.daemon.socket);
+}
 
-double Supervisor::now_t_s() const { return have_latest_ ? latest_.t_s : 0.0; }
+double Supervisor::now_t_s() const {
+    return have_latest_ ? latest_.t_s : 0.0;
+}
 
 std::string Supervisor::who(const ClientConnection& c) const {
     return "uid " + std::to_string(c.peer().uid) + " pid " + std::to_string(c.peer().pid) +
@@ -89,7 +93,8 @@ std::string Supervisor::who(const ClientConnection& c) const {
 
 json Supervisor::hello() const {
     json valves = json::array();
-    for (const auto& v : valves_) valves.push_back(v);
+    for (const auto& v : valves_)
+        valves.push_back(v);
     json topics = json::array();
     for (std::size_t i = 0; i < protocol::topic_count; ++i)
         topics.push_back(std::string(protocol::topic_name(static_cast<protocol::Topic>(i))));
@@ -110,11 +115,13 @@ json Supervisor::hello() const {
 int Supervisor::run() {
     if (!listener_) open_socket();
     epoll_fd_ = epoll_create1(EPOLL_CLOEXEC);
-    if (epoll_fd_ < 0) throw std::runtime_error(std::string("epoll_create1: ") + std::strerror(errno));
+    if (epoll_fd_ < 0)
+        throw std::runtime_error(std::string("epoll_create1: ") + std::strerror(errno));
 
     sigset_t mask;
     sigemptyset(&mask);
-    for (int s : {SIGTERM, SIGINT, SIGHUP}) sigaddset(&mask, s);
+    for (int s : {SIGTERM, SIGINT, SIGHUP})
+        sigaddset(&mask, s);
     pthread_sigmask(SIG_BLOCK, &mask, nullptr);
     signal_fd_ = signalfd(-1, &mask, SFD_NONBLOCK | SFD_CLOEXEC);
     if (signal_fd_ < 0) throw std::runtime_error(std::string("signalfd: ") + std::strerror(errno));
@@ -124,7 +131,8 @@ int Supervisor::run() {
     timer_fd_ = timerfd_create(CLOCK_MONOTONIC, TFD_NONBLOCK | TFD_CLOEXEC);
     const double wall_period =
         loop_.options().simulated_clock ? 0.0 : loop_.period_s() / loop_.options().time_scale;
-    const double tick_s = loop_.options().simulated_clock ? 0.002 : std::clamp(wall_period / 4, 0.001, 0.02);
+    const double tick_s =
+        loop_.options().simulated_clock ? 0.002 : std::clamp(wall_period / 4, 0.001, 0.02);
     const auto tick_ns = static_cast<long>(tick_s * 1e9);
     itimerspec its{};
     its.it_interval.tv_nsec = tick_ns;
@@ -167,8 +175,8 @@ int Supervisor::run() {
                                      si.ssi_pid, config_.path);
                         reload();
                     } else {
-                        spdlog::info("{} from pid {}: stopping", strsignal(static_cast<int>(si.ssi_signo)),
-                                     si.ssi_pid);
+                        spdlog::info("{} from pid {}: stopping",
+                                     strsignal(static_cast<int>(si.ssi_signo)), si.ssi_pid);
                         stopping_ = true;
                     }
                 }
@@ -198,17 +206,21 @@ void Supervisor::tick() {
     drain_results();
 
     for (auto& line : tap_ ? tap_->take() : std::vector<LogLine>{}) {
-        const std::string body = protocol::encode_body(protocol::log_event(line.level, line.message));
+        const std::string body =
+            protocol::encode_body(protocol::log_event(line.level, line.message));
         for (auto& [id, c] : clients_)
             if (c->topics & protocol::bit(protocol::Topic::log)) c->send_event(body, now_t_s());
     }
 
     std::vector<std::uint64_t> gone;
     for (auto& [id, c] : clients_) {
-        if (c->wants_write() && !c->epollout && !c->flush()) gone.push_back(id);
-        else update_epoll(*c);
+        if (c->wants_write() && !c->epollout && !c->flush())
+            gone.push_back(id);
+        else
+            update_epoll(*c);
     }
-    for (auto id : gone) close_client(id, "the peer closed its end");
+    for (auto id : gone)
+        close_client(id, "the peer closed its end");
 
     const double now = monotonic_s();
     recorder_.tick(now);
@@ -263,11 +275,13 @@ void Supervisor::on_snapshot(const Snapshot& s) {
     // The log tells what the socket tells, for operators reading the journal.
     const auto& est = s.estimate;
     if (est.events & core::event::alarm)
-        spdlog::warn("LEAK ALARM at t = {:.2f} s: phi = {:.3g} below {:.3g}, friction frozen at {:.5f}",
-                     est.alarm_t_s, est.phi_at_alarm, est.threshold, est.friction_frozen);
+        spdlog::warn(
+            "LEAK ALARM at t = {:.2f} s: phi = {:.3g} below {:.3g}, friction frozen at {:.5f}",
+            est.alarm_t_s, est.phi_at_alarm, est.threshold, est.friction_frozen);
     if (est.events & core::event::isolated)
-        spdlog::warn("leak isolated at {:.2f} m (equivalent; {:.2f} m real) +- {:.2f} m, {:.3g} m3/s",
-                     est.position_mean_m, est.position_real_m, est.position_std_m, est.leak_flow_m3s);
+        spdlog::warn(
+            "leak isolated at {:.2f} m (equivalent; {:.2f} m real) +- {:.2f} m, {:.3g} m3/s",
+            est.position_mean_m, est.position_real_m, est.position_std_m, est.leak_flow_m3s);
     if (have_latest_ && s.safe_reason != latest_.safe_reason) {
         if (s.safe_reason == SafeReason::none)
             spdlog::info("outputs follow the commands again");
@@ -314,7 +328,8 @@ void Supervisor::drain_results() {
             if (r.refusal == RtRefusal::outputs_safe)
                 outcome += std::string(" (") + std::string(safe_reason_name(r.safe_reason)) + ")";
         }
-        spdlog::info("{}: {} at t = {:.2f} s", p.what, r.ok ? "done" : "refused: " + outcome, r.t_s);
+        spdlog::info("{}: {} at t = {:.2f} s", p.what, r.ok ? "done" : "refused: " + outcome,
+                     r.t_s);
         if (c == clients_.end()) continue;
         ClientConnection& client = *c->second;
         --client.in_flight;
@@ -324,9 +339,7 @@ void Supervisor::drain_results() {
         }
         json result = json::object();
         if (r.kind == RtCommandKind::valve) {
-            result = {{"valve", p.valve},
-                      {"open_percent", p.open_percent},
-                      {"applied_t_s", r.t_s}};
+            result = {{"valve", p.valve}, {"open_percent", p.open_percent}, {"applied_t_s", r.t_s}};
             if (p.open_percent > 0.0) {
                 result["duration_s"] = p.duration_s;
                 result["capped"] = p.capped;
@@ -354,10 +367,11 @@ void Supervisor::accept_clients() {
         if (static_cast<int>(clients_.size()) >= config_.daemon.clients.max_clients || !peer) {
             // Told why, best effort, then closed: the limit protects everyone else.
             const std::string why = peer ? "too many clients (daemon.clients.max_clients = " +
-                                               std::to_string(config_.daemon.clients.max_clients) + ")"
+                                               std::to_string(config_.daemon.clients.max_clients) +
+                                               ")"
                                          : "the peer's credentials cannot be read";
-            const std::string line = protocol::encode_message(
-                {{"type", "refused"}, {"reason", why}}, 1, now_t_s());
+            const std::string line =
+                protocol::encode_message({{"type", "refused"}, {"reason", why}}, 1, now_t_s());
             (void)::send(fd, line.data(), line.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
             ::close(fd);
             ++clients_refused_;
@@ -369,7 +383,8 @@ void Supervisor::accept_clients() {
         }
         const std::uint64_t id = 16 + next_client_++;
         auto c = std::make_unique<ClientConnection>(
-            fd, id, std::move(*peer), static_cast<std::size_t>(config_.daemon.clients.max_line_bytes),
+            fd, id, std::move(*peer),
+            static_cast<std::size_t>(config_.daemon.clients.max_line_bytes),
             static_cast<std::size_t>(config_.daemon.clients.queue_messages));
         c->decimation = config_.daemon.estimate_decimation;
         if (const int b = config_.daemon.clients.socket_buffer_bytes; b > 0)
@@ -396,16 +411,16 @@ void Supervisor::on_client(ClientConnection& c, std::uint32_t events) {
     if (events & (EPOLLIN | EPOLLRDHUP | EPOLLHUP | EPOLLERR)) {
         std::vector<std::string> lines;
         std::vector<std::size_t> overlong;
-        const auto status = c.input_paused()
-                                ? ClientConnection::ReadStatus::open
-                                : c.read_available(read_budget, lines, overlong);
+        const auto status = c.input_paused() ? ClientConnection::ReadStatus::open
+                                             : c.read_available(read_budget, lines, overlong);
         for (std::size_t n : overlong)
             send(c, protocol::reply_error(
                         nullptr, "line too long: more than " +
                                      std::to_string(config_.daemon.clients.max_line_bytes) +
                                      " bytes without a newline (" + std::to_string(n) +
                                      " so far); skipped to its end"));
-        for (const auto& line : lines) handle_line(c, line);
+        for (const auto& line : lines)
+            handle_line(c, line);
         if (status == ClientConnection::ReadStatus::closed || (events & (EPOLLHUP | EPOLLERR))) {
             // Whatever is queued for it cannot be delivered any more.
             return close_client(id, "disconnected");
@@ -437,7 +452,9 @@ void Supervisor::close_client(std::uint64_t id, const char* why) {
     clients_.erase(it);
 }
 
-void Supervisor::send(ClientConnection& c, const json& message) { c.send_always(message, now_t_s()); }
+void Supervisor::send(ClientConnection& c, const json& message) {
+    c.send_always(message, now_t_s());
+}
 
 // ---- commands ------------------------------------------------------------------------------
 
@@ -452,11 +469,21 @@ void Supervisor::handle_line(ClientConnection& c, const std::string& line) {
 
     if (auto* st = std::get_if<protocol::StatusCommand>(&req.command)) {
         std::uint64_t dropped = 0;
-        for (const auto& [id, other] : clients_) dropped += other->dropped_total();
-        StatusSources src{config_, have_latest_ ? &latest_ : nullptr, loop_,
-                          rt_thread_ ? &rt_thread_->setup() : nullptr, daq_, recorder_, notifier_,
-                          valves_, clients_.size(), clients_served_, dropped,
-                          monotonic_s() - start_wall_s_, listener_->path()};
+        for (const auto& [id, other] : clients_)
+            dropped += other->dropped_total();
+        StatusSources src{config_,
+                          have_latest_ ? &latest_ : nullptr,
+                          loop_,
+                          rt_thread_ ? &rt_thread_->setup() : nullptr,
+                          daq_,
+                          recorder_,
+                          notifier_,
+                          valves_,
+                          clients_.size(),
+                          clients_served_,
+                          dropped,
+                          monotonic_s() - start_wall_s_,
+                          listener_->path()};
         send(c, protocol::reply_ok(req.id, status_report(src, st->histogram)));
     } else if (auto* sub = std::get_if<protocol::SubscribeCommand>(&req.command)) {
         c.topics |= sub->topics;
@@ -464,7 +491,8 @@ void Supervisor::handle_line(ClientConnection& c, const std::string& line) {
         json topics = json::array();
         for (std::size_t i = 0; i < protocol::topic_count; ++i)
             if (c.topics & (1u << i))
-                topics.push_back(std::string(protocol::topic_name(static_cast<protocol::Topic>(i))));
+                topics.push_back(
+                    std::string(protocol::topic_name(static_cast<protocol::Topic>(i))));
         send(c, protocol::reply_ok(req.id, {{"topics", topics}, {"decimation", c.decimation}}));
         // A new subscriber of `state` learns the current one at once.
         if ((sub->topics & protocol::bit(protocol::Topic::state)) && have_latest_)
@@ -486,25 +514,27 @@ bool Supervisor::check_operator(ClientConnection& c, const json& id, std::string
     if (may_operate(c.peer(), operator_gid_)) return true;
     spdlog::warn("{} refused for {}: neither root nor in the operator group '{}'", what, who(c),
                  config_.daemon.operator_group);
-    send(c, protocol::reply_error(
-                id, "permission denied: uid " + std::to_string(c.peer().uid) +
-                        " is neither root nor in the operator group '" +
-                        config_.daemon.operator_group + "'"));
+    send(c, protocol::reply_error(id, "permission denied: uid " + std::to_string(c.peer().uid) +
+                                          " is neither root nor in the operator group '" +
+                                          config_.daemon.operator_group + "'"));
     return false;
 }
 
-void Supervisor::handle_valve(ClientConnection& c, const json& id, const protocol::ValveCommand& v) {
+void Supervisor::handle_valve(ClientConnection& c, const json& id,
+                              const protocol::ValveCommand& v) {
     const bool opening = v.open_percent > 0.0;
-    std::string what = "valve " + v.valve + " " +
-                       (opening ? "open " + fmt_number(v.open_percent) + " %" : std::string("close")) +
-                       " requested by " + who(c);
+    std::string what =
+        "valve " + v.valve + " " +
+        (opening ? "open " + fmt_number(v.open_percent) + " %" : std::string("close")) +
+        " requested by " + who(c);
     spdlog::info("{}", what);
     const auto& vt = config_.daemon.valve_tests;
     if (!vt.allowed) {
         spdlog::warn("{}: refused, valve tests are not allowed", what);
-        return send(c, protocol::reply_error(
-                           id, "valve tests are not allowed by the configuration "
-                               "(daemon.valve_tests.allowed is false in " + config_.path + ")"));
+        return send(c, protocol::reply_error(id,
+                                             "valve tests are not allowed by the configuration "
+                                             "(daemon.valve_tests.allowed is false in " +
+                                                 config_.path + ")"));
     }
     if (!check_operator(c, id, what)) return;
 
@@ -525,8 +555,9 @@ void Supervisor::handle_valve(ClientConnection& c, const json& id, const protoco
             }
             const bool configured = config_.valve(v.valve) != nullptr;
             return send(c, protocol::reply_error(
-                               id, configured ? "valve " + v.valve + " is not driven by any output "
-                                                "of the board (daq.outputs)"
+                               id, configured ? "valve " + v.valve +
+                                                    " is not driven by any output "
+                                                    "of the board (daq.outputs)"
                                               : "unknown valve '" + v.valve + "' (valves: " +
                                                     (names.empty() ? "none" : names) + ", all)"));
         }
@@ -556,8 +587,8 @@ void Supervisor::handle_valve(ClientConnection& c, const json& id, const protoco
 }
 
 void Supervisor::handle_alarm_command(ClientConnection& c, const json& id, RtCommandKind kind) {
-    const std::string what = std::string(kind == RtCommandKind::ack ? "ack" : "rearm") +
-                             " requested by " + who(c);
+    const std::string what =
+        std::string(kind == RtCommandKind::ack ? "ack" : "rearm") + " requested by " + who(c);
     spdlog::info("{}", what);
     if (!check_operator(c, id, what)) return;
     if (pending_.size() >= loop_.command_capacity())
@@ -628,11 +659,14 @@ void Supervisor::shutdown() {
     loop_.stop();
     Snapshot s;
     while (!loop_.finished()) {
-        if (loop_.pop_snapshot(s)) on_snapshot(s);
-        else std::this_thread::yield();
+        if (loop_.pop_snapshot(s))
+            on_snapshot(s);
+        else
+            std::this_thread::yield();
     }
     if (rt_thread_) rt_thread_->join();
-    while (loop_.pop_snapshot(s)) on_snapshot(s);
+    while (loop_.pop_snapshot(s))
+        on_snapshot(s);
     drain_results();
     // Outputs to their safe values, whoever owned the DAQ last (the loop has ended).
     daq_.deactivate(loop_.outputs().safe());
@@ -640,7 +674,8 @@ void Supervisor::shutdown() {
     recorder_.close();
     if (recorder_.enabled())
         spdlog::info("recording {} closed ({} rows)", recorder_.path(), recorder_.rows());
-    for (auto& [id, c] : clients_) (void)c->flush();
+    for (auto& [id, c] : clients_)
+        (void)c->flush();
     clients_.clear();
     if (listener_) {
         listener_->close();

@@ -19,11 +19,17 @@ void SystemdNotifier::send(const std::string& text) {
     if (enabled_) (void)sd_notify(0, text.c_str());
 }
 
-void SystemdNotifier::ready(const std::string& status) { send("READY=1\nSTATUS=" + status); }
+void SystemdNotifier::ready(const std::string& status) {
+    send("READY=1\nSTATUS=" + status);
+}
 
-void SystemdNotifier::status(const std::string& status) { send("STATUS=" + status); }
+void SystemdNotifier::status(const std::string& status) {
+    send("STATUS=" + status);
+}
 
-void SystemdNotifier::stopping(const std::string& status) { send("STOPPING=1\nSTATUS=" + status); }
+void SystemdNotifier::stopping(const std::string& status) {
+    send("STOPPING=1\nSTATUS=" + status);
+}
 
 bool SystemdNotifier::watchdog(double now_s, std::uint64_t heartbeat) {
     if (!enabled_ || watchdog_interval_s_ <= 0.0) return false;

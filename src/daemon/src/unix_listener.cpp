@@ -1,15 +1,14 @@
 #include "leakd/daemon/unix_listener.hpp"
 
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <grp.h>
+#include <stdexcept>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
 #include <unistd.h>
-
-#include <cerrno>
-#include <cstring>
-#include <filesystem>
-#include <stdexcept>
 
 #include "leakd/daemon/peer_credentials.hpp"
 
@@ -99,7 +98,9 @@ UnixListener::UnixListener(const common::SocketConfig& config) : path_(config.pa
     }
 }
 
-UnixListener::~UnixListener() { close(); }
+UnixListener::~UnixListener() {
+    close();
+}
 
 void UnixListener::close() {
     if (fd_ < 0) return;

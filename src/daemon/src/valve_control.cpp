@@ -6,7 +6,8 @@ namespace leakd::daemon {
 
 ValveControl::ValveControl(const hal::ValveOutputs& outputs, double period_s)
     : outputs_(outputs), period_s_(period_s) {
-    for (std::size_t i = 0; i < outputs_.count(); ++i) percent_[i] = outputs_.safe_percent(i);
+    for (std::size_t i = 0; i < outputs_.count(); ++i)
+        percent_[i] = outputs_.safe_percent(i);
 }
 
 void ValveControl::set(std::size_t i, double percent, ValveChange why) noexcept {
@@ -29,11 +30,16 @@ RtResult ValveControl::apply(const RtCommand& c, core::EngineState state, bool a
         return r;
     }
     if (opening) {
-        if (c.all_outputs) r.refusal = RtRefusal::no_output;
-        else if (safe != SafeReason::none) r.refusal = RtRefusal::outputs_safe;
-        else if (alarm_latched) r.refusal = RtRefusal::alarm_active;
-        else if (state == core::EngineState::starting) r.refusal = RtRefusal::starting;
-        else if (state == core::EngineState::fault) r.refusal = RtRefusal::fault;
+        if (c.all_outputs)
+            r.refusal = RtRefusal::no_output;
+        else if (safe != SafeReason::none)
+            r.refusal = RtRefusal::outputs_safe;
+        else if (alarm_latched)
+            r.refusal = RtRefusal::alarm_active;
+        else if (state == core::EngineState::starting)
+            r.refusal = RtRefusal::starting;
+        else if (state == core::EngineState::fault)
+            r.refusal = RtRefusal::fault;
         if (r.refusal != RtRefusal::none) return r;
         const std::uint64_t d = c.duration_cycles < 1 ? 1 : c.duration_cycles;
         set(c.output, c.open_percent, ValveChange::command);
@@ -65,7 +71,8 @@ void ValveControl::expire(std::uint64_t cycle) noexcept {
 void ValveControl::go_safe() noexcept {
     for (std::size_t i = 0; i < outputs_.count(); ++i) {
         expires_cycle_[i] = 0;
-        if (percent_[i] != outputs_.safe_percent(i)) set(i, outputs_.safe_percent(i), ValveChange::safe);
+        if (percent_[i] != outputs_.safe_percent(i))
+            set(i, outputs_.safe_percent(i), ValveChange::safe);
     }
 }
 

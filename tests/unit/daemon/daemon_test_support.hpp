@@ -2,12 +2,6 @@
 // Fixtures of the daemon's tests: temporary directories, configurations edited from the
 // prototype's, a daemon running in-process on the FakeDaq, and small socket clients.
 
-#include <gtest/gtest.h>
-#include <sys/socket.h>
-#include <sys/stat.h>
-#include <sys/un.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <cstdlib>
 #include <deque>
@@ -16,8 +10,13 @@
 #include <functional>
 #include <sstream>
 #include <string>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
 #include <thread>
+#include <unistd.h>
 
+#include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
 #include "fake_daq.hpp"
@@ -38,7 +37,9 @@ struct TempDir {
         std::error_code ec;
         std::filesystem::remove_all(path, ec);
     }
-    [[nodiscard]] std::string operator/(const std::string& name) const { return (path / name).string(); }
+    [[nodiscard]] std::string operator/(const std::string& name) const {
+        return (path / name).string();
+    }
 };
 
 inline std::string read_file(const std::string& path) {
@@ -85,7 +86,7 @@ inline int connect_unix(const std::string& path) {
 
 /// A line-oriented client with a timeout on every read.
 class LineClient {
-public:
+  public:
     explicit LineClient(const std::string& path) : fd_(connect_unix(path)) {}
     ~LineClient() {
         if (fd_ >= 0) ::close(fd_);
@@ -94,7 +95,8 @@ public:
     void send(const std::string& s) { (void)::send(fd_, s.data(), s.size(), MSG_NOSIGNAL); }
     /// The next line, or "" after `timeout_s`, or "<closed>".
     std::string line(double timeout_s = 10.0) {
-        const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+        const auto end =
+            std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
         for (;;) {
             if (auto nl = buf_.find('\n'); nl != std::string::npos) {
                 std::string l = buf_.substr(0, nl);
@@ -119,7 +121,8 @@ public:
                 return m;
             }
         }
-        const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+        const auto end =
+            std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
         while (std::chrono::steady_clock::now() < end) {
             const std::string l = line(0.2);
             if (l == "<closed>") return {};
@@ -138,27 +141,47 @@ public:
     }
     [[nodiscard]] int fd() const { return fd_; }
 
-private:
+  private:
     int fd_;
     std::string buf_;
     std::deque<protocol::json> backlog_;
 };
 
+/// Hands the daemon a DAQ that the test owns, so that the test can look at it after the
+/// daemon has ended (and destroyed what its factory gave it).
+class BorrowedDaq final : public hal::Daq {
+  public:
+    explicit BorrowedDaq(hal::Daq& d) : d_(d) {}
+    [[nodiscard]] std::string_view driver() const noexcept override { return d_.driver(); }
+    void configure() override { d_.configure(); }
+    void activate(const hal::OutputFrame& safe) override { d_.activate(safe); }
+    void deactivate(const hal::OutputFrame& safe) noexcept override { d_.deactivate(safe); }
+    hal::IoResult read(hal::InputFrame& in) noexcept override { return d_.read(in); }
+    hal::IoResult write(const hal::OutputFrame& out) noexcept override { return d_.write(out); }
+    bool reopen() override { return d_.reopen(); }
+    [[nodiscard]] std::string last_error() const override { return d_.last_error(); }
+    [[nodiscard]] bool exhausted() const noexcept override { return d_.exhausted(); }
+
+  private:
+    hal::Daq& d_;
+};
+
 /// leakd in-process on a FakeDaq (or any DAQ the factory makes), in its own thread.
 class RunningDaemon {
-public:
+  public:
     RunningDaemon(daemon::DaemonOptions o, daemon::DaqFactory factory = {})
         : socket_(o.socket_path.value_or("")) {
         if (!factory)
             factory = [this](const common::Config& c) {
-                auto d = std::make_unique<FakeDaq>(c);
-                fake = d.get();
-                return d;
+                owned_ = std::make_unique<FakeDaq>(c);
+                fake = owned_.get();
+                return std::make_unique<BorrowedDaq>(*owned_);
             };
         daemon_ = std::make_unique<daemon::Daemon>(std::move(o), std::move(factory));
         thread_ = std::thread([this] { exit_code_ = daemon_->run(); });
         // Ready once the socket answers.
-        for (int i = 0; i < 400 && !up(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(25));
+        for (int i = 0; i < 400 && !up(); ++i)
+            std::this_thread::sleep_for(std::chrono::milliseconds(25));
     }
     ~RunningDaemon() { stop(); }
     bool up() const {
@@ -177,7 +200,8 @@ public:
     void reload() { daemon_->request_reload(); }
     FakeDaq* fake = nullptr;
 
-private:
+  private:
+    std::unique_ptr<FakeDaq> owned_;  ///< outlives the daemon's run
     std::string socket_;
     std::unique_ptr<daemon::Daemon> daemon_;
     std::thread thread_;

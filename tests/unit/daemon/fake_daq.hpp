@@ -10,7 +10,6 @@
 #include <cmath>
 #include <ctime>
 #include <numbers>
-
 #include <sys/syscall.h>
 #include <unistd.h>
 
@@ -22,7 +21,7 @@
 namespace leakd::test {
 
 class FakeDaq final : public hal::Daq {
-public:
+  public:
     explicit FakeDaq(const common::Config& c) : conv_(c.daq), outputs_(c.daq) {
         const auto& p = c.engine.pipe;
         const double a = std::numbers::pi * p.diameter_m * p.diameter_m / 4.0;
@@ -103,7 +102,7 @@ public:
     std::atomic<bool> open_loop_h_out{false};
     std::atomic<long> slow_read_ns{0};
     std::atomic<bool> syscall_in_read{false};
-    double leak_in_m3s = 6e-5;   ///< at full opening of the first valve
+    double leak_in_m3s = 6e-5;  ///< at full opening of the first valve
     double leak_out_m3s = 4e-5;
 
     // What happened.
@@ -113,7 +112,7 @@ public:
     bool deactivated = false;
     hal::OutputFrame last_write;
 
-private:
+  private:
     [[nodiscard]] double valve_open_fraction() const {
         if (outputs_.count() == 0) return 0.0;
         return percent(0) / 100.0;

@@ -1,10 +1,9 @@
 // The `daemon:` and `recording:` sections: defaults, values, and errors that name the place.
 
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-
 #include <string>
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
 #include "leakd/common/config.hpp"
@@ -98,9 +97,11 @@ TEST(DaemonConfig, ErrorsNameFileLineColumnAndKey) {
                 HasSubstr("leading zero"));
     EXPECT_THAT(error_of(config_with("daemon:\n  socket: {mode: \"0689\"}\n")).message(),
                 HasSubstr("octal"));
-    EXPECT_THAT(error_of(config_with("daemon:\n  valve_tests: {max_duration_s: 10, default_duration_s: 20}\n"))
-                    .message(),
-                HasSubstr("max_duration_s"));
+    EXPECT_THAT(
+        error_of(
+            config_with("daemon:\n  valve_tests: {max_duration_s: 10, default_duration_s: 20}\n"))
+            .message(),
+        HasSubstr("max_duration_s"));
     EXPECT_EQ(error_of(config_with("daemon:\n  log_level: loud\n")).key(), "daemon.log_level");
     EXPECT_EQ(error_of(config_with("recording: {flush_period_s: 0}\n")).key(),
               "recording.flush_period_s");
@@ -108,7 +109,8 @@ TEST(DaemonConfig, ErrorsNameFileLineColumnAndKey) {
 }
 
 TEST(DaemonConfig, ThePrototypeCarriesItsDaemonSection) {
-    const auto c = leakd::common::load_config(std::string(LEAKD_SOURCE_DIR) + "/config/prototype.yaml");
+    const auto c =
+        leakd::common::load_config(std::string(LEAKD_SOURCE_DIR) + "/config/prototype.yaml");
     EXPECT_EQ(c.daemon.socket.path, "/run/leakd/leakd.sock");
     EXPECT_EQ(c.daemon.socket.group, "leakd");
     EXPECT_EQ(c.recording.dir, "/var/lib/leakd/recordings");

@@ -42,7 +42,8 @@ TEST(LatencyHistogram, Percentiles) {
 
 TEST(LatencyHistogram, SummaryAverages) {
     LatencyHistogram h(1000);
-    for (int i = 1; i <= 100; ++i) h.record(i * 1000);
+    for (int i = 1; i <= 100; ++i)
+        h.record(i * 1000);
     const auto s = h.summary();
     EXPECT_DOUBLE_EQ(s.avg_us, 50.5);
     EXPECT_DOUBLE_EQ(s.p50_us, 50.0);

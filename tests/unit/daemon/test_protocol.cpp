@@ -1,9 +1,9 @@
 // The socket protocol's encoding and its strict decoding (docs/protocol.md).
 
+#include <cmath>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-
-#include <cmath>
 
 #include "leakd/common/protocol.hpp"
 
@@ -31,12 +31,16 @@ protocol::RequestError bad(const std::string& line) {
 
 TEST(Protocol, EveryCommandParses) {
     EXPECT_TRUE(std::holds_alternative<protocol::StatusCommand>(ok(R"({"cmd":"status"})").command));
-    EXPECT_TRUE(std::get<protocol::StatusCommand>(ok(R"({"cmd":"status","histogram":true})").command).histogram);
+    EXPECT_TRUE(
+        std::get<protocol::StatusCommand>(ok(R"({"cmd":"status","histogram":true})").command)
+            .histogram);
     const auto sub = std::get<protocol::SubscribeCommand>(
         ok(R"({"cmd":"subscribe","topics":["estimate","alarm"],"decimation":10})").command);
-    EXPECT_EQ(sub.topics, protocol::bit(protocol::Topic::estimate) | protocol::bit(protocol::Topic::alarm));
+    EXPECT_EQ(sub.topics,
+              protocol::bit(protocol::Topic::estimate) | protocol::bit(protocol::Topic::alarm));
     EXPECT_EQ(sub.decimation, 10);
-    const auto all = std::get<protocol::SubscribeCommand>(ok(R"({"cmd":"subscribe","topics":["all"]})").command);
+    const auto all =
+        std::get<protocol::SubscribeCommand>(ok(R"({"cmd":"subscribe","topics":["all"]})").command);
     EXPECT_EQ(all.topics, protocol::all_topics);
     const auto v = std::get<protocol::ValveCommand>(
         ok(R"({"cmd":"valve","valve":"V-1","open_percent":100,"duration_s":30,"id":7})").command);
@@ -45,7 +49,8 @@ TEST(Protocol, EveryCommandParses) {
     EXPECT_DOUBLE_EQ(v.duration_s.value(), 30.0);
     EXPECT_TRUE(std::holds_alternative<protocol::AckCommand>(ok(R"({"cmd":"ack"})").command));
     EXPECT_TRUE(std::holds_alternative<protocol::RearmCommand>(ok(R"({"cmd":"rearm"})").command));
-    EXPECT_TRUE(std::holds_alternative<protocol::UnsubscribeCommand>(ok(R"({"cmd":"unsubscribe"})").command));
+    EXPECT_TRUE(std::holds_alternative<protocol::UnsubscribeCommand>(
+        ok(R"({"cmd":"unsubscribe"})").command));
 }
 
 TEST(Protocol, TheIdIsEchoedWhateverItIs) {
@@ -60,15 +65,18 @@ TEST(Protocol, GarbageAndMistakesAreErrorsThatSayWhat) {
     EXPECT_THAT(bad("[1,2]").message, HasSubstr("JSON object"));
     EXPECT_THAT(bad(R"({"id":1})").message, HasSubstr("'cmd'"));
     EXPECT_THAT(bad(R"({"cmd":"stat"})").message, HasSubstr("unknown command 'stat'"));
-    EXPECT_THAT(bad(R"({"cmd":"status","verbose":true})").message, HasSubstr("unknown key 'verbose'"));
+    EXPECT_THAT(bad(R"({"cmd":"status","verbose":true})").message,
+                HasSubstr("unknown key 'verbose'"));
     EXPECT_THAT(bad(R"({"cmd":"ack","force":1})").message, HasSubstr("takes none"));
     EXPECT_THAT(bad(R"({"cmd":"subscribe","topics":["estimates"]})").message,
                 HasSubstr("unknown topic 'estimates'"));
     EXPECT_THAT(bad(R"({"cmd":"subscribe","decimation":0})").message, HasSubstr("decimation"));
     EXPECT_THAT(bad(R"({"cmd":"valve","open_percent":50})").message, HasSubstr("'valve'"));
     EXPECT_THAT(bad(R"({"cmd":"valve","valve":"V-1"})").message, HasSubstr("'open_percent'"));
-    EXPECT_THAT(bad(R"({"cmd":"valve","valve":"V-1","open_percent":101})").message, HasSubstr("[0, 100]"));
-    EXPECT_THAT(bad(R"({"cmd":"valve","valve":"V-1","open_percent":"50"})").message, HasSubstr("number"));
+    EXPECT_THAT(bad(R"({"cmd":"valve","valve":"V-1","open_percent":101})").message,
+                HasSubstr("[0, 100]"));
+    EXPECT_THAT(bad(R"({"cmd":"valve","valve":"V-1","open_percent":"50"})").message,
+                HasSubstr("number"));
     EXPECT_THAT(bad(R"({"cmd":"valve","valve":"V-1","open_percent":50,"duration_s":-1})").message,
                 HasSubstr("positive"));
     EXPECT_THAT(bad("{\"cmd\":\"status\"").message, HasSubstr("syntax error"));
@@ -85,9 +93,11 @@ TEST(Protocol, RequestsRoundTrip) {
     EXPECT_DOUBLE_EQ(back.open_percent, 40.0);
     EXPECT_DOUBLE_EQ(*back.duration_s, 12.5);
 
-    protocol::SubscribeCommand s{protocol::bit(protocol::Topic::fault) | protocol::bit(protocol::Topic::log), 5};
+    protocol::SubscribeCommand s{
+        protocol::bit(protocol::Topic::fault) | protocol::bit(protocol::Topic::log), 5};
     const auto rs = std::get<protocol::SubscribeCommand>(
-        ok(protocol::encode_request("x", s).substr(0, protocol::encode_request("x", s).size() - 1)).command);
+        ok(protocol::encode_request("x", s).substr(0, protocol::encode_request("x", s).size() - 1))
+            .command);
     EXPECT_EQ(rs.topics, s.topics);
     EXPECT_EQ(rs.decimation, 5);
 }
@@ -103,7 +113,8 @@ TEST(Protocol, EveryMessageHasTypeSeqAndTime) {
     EXPECT_EQ((*m)["ok"], true);
 
     // NaN has no JSON form: null.
-    const auto n = protocol::parse_message(protocol::encode_message(protocol::log_event("info", "x"), 1, NAN));
+    const auto n =
+        protocol::parse_message(protocol::encode_message(protocol::log_event("info", "x"), 1, NAN));
     ASSERT_TRUE(n);
     EXPECT_TRUE((*n)["t_s"].is_null());
 }
@@ -125,7 +136,8 @@ TEST(Protocol, AFramedBodyIsTheSameObject) {
 TEST(Protocol, InvalidUtf8FromAClientIsReplacedNotThrown) {
     const std::string bad_bytes = "caf\xc3";
     EXPECT_NO_THROW({
-        const auto line = protocol::encode_message(protocol::reply_error(nullptr, bad_bytes), 1, 0.0);
+        const auto line =
+            protocol::encode_message(protocol::reply_error(nullptr, bad_bytes), 1, 0.0);
         EXPECT_TRUE(protocol::parse_message(line.substr(0, line.size() - 1)));
     });
 }
@@ -137,9 +149,9 @@ TEST(Protocol, EstimateEventCarriesTheContractsFields) {
     e.phi = -1e-9;
     e.state = leakd::core::EngineState::monitoring;
     const json m = protocol::estimate_event(e);
-    for (const char* k : {"q_in_m3s", "q_out_m3s", "h_in_m", "h_out_m", "q_in_hat_m3s",
-                          "q_out_hat_m3s", "r_in_m3s", "r_out_m3s", "phi", "threshold", "friction",
-                          "state"})
+    for (const char* k :
+         {"q_in_m3s", "q_out_m3s", "h_in_m", "h_out_m", "q_in_hat_m3s", "q_out_hat_m3s", "r_in_m3s",
+          "r_out_m3s", "phi", "threshold", "friction", "state"})
         EXPECT_TRUE(m.contains(k)) << k;
     EXPECT_EQ(m["state"], "MONITORING");
     EXPECT_TRUE(m["h_in_m"].is_null());  // NaN

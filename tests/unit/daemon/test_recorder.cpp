@@ -1,9 +1,9 @@
 // The recording: CONTRACTS.md §1's columns and the superset, rotation, flushing, reopening,
 // and that it reads back through the replay reader.
 
-#include <gtest/gtest.h>
-
 #include <filesystem>
+
+#include <gtest/gtest.h>
 
 #include "daemon_test_support.hpp"
 #include "leakd/common/recording_reader.hpp"
@@ -33,7 +33,8 @@ daemon::Snapshot snapshot(std::uint64_t k, double period) {
 
 std::vector<std::string> files(const std::string& dir) {
     std::vector<std::string> out;
-    for (const auto& e : std::filesystem::directory_iterator(dir)) out.push_back(e.path().string());
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+        out.push_back(e.path().string());
     std::sort(out.begin(), out.end());
     return out;
 }
@@ -44,9 +45,9 @@ TEST(Recorder, TheHeaderHoldsTheContractsColumnsAndMore) {
     daemon::Recorder r(c, {"V-1", "V-2"});
     const std::string h = r.header();
     EXPECT_EQ(h.rfind("t_s,q_in_m3s,q_out_m3s,h_in_m,h_out_m,", 0), 0u);
-    for (const char* col : {"q_in_ma", "q_in_status", "q_in_filt_m3s", "phi", "friction", "state",
-                            "position_mean_m", "valve_V-1_percent", "cycle", "outputs",
-                            "wake_latency_us"})
+    for (const char* col :
+         {"q_in_ma", "q_in_status", "q_in_filt_m3s", "phi", "friction", "state", "position_mean_m",
+          "valve_V-1_percent", "cycle", "outputs", "wake_latency_us"})
         EXPECT_NE(h.find(col), std::string::npos) << col;
 }
 
@@ -57,10 +58,12 @@ TEST(Recorder, RowsReplayThroughTheReplayReader) {
     daemon::Recorder r(c, {"V-1", "V-2"});
     r.open();
     const double period = 0.118;
-    for (std::uint64_t k = 0; k < 50; ++k) r.append(snapshot(k, period));
+    for (std::uint64_t k = 0; k < 50; ++k)
+        r.append(snapshot(k, period));
     // A failed read: no values; the required columns repeat the last ones.
     auto failed = snapshot(50, period);
-    failed.sample.q_in_m3s = failed.sample.q_out_m3s = failed.sample.h_in_m = failed.sample.h_out_m = NAN;
+    failed.sample.q_in_m3s = failed.sample.q_out_m3s = failed.sample.h_in_m =
+        failed.sample.h_out_m = NAN;
     failed.sample.status.fill(core::ChannelStatus::daq_error);
     r.append(failed);
     r.close();

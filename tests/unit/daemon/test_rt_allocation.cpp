@@ -4,11 +4,11 @@
 // monitoring, valve commands and their results, the alarm, ack, rearm, failed reads, the safe
 // outputs, the parked DAQ and its return, a full ring.
 
-#include <gtest/gtest.h>
-
 #include <atomic>
 #include <cstdlib>
 #include <new>
+
+#include <gtest/gtest.h>
 
 #include "fake_daq.hpp"
 #include "leakd/common/config.hpp"
@@ -24,11 +24,21 @@ void* operator new(std::size_t n) {
     if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
     throw std::bad_alloc();
 }
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void* operator new[](std::size_t n) {
+    return operator new(n);
+}
+void operator delete(void* p) noexcept {
+    std::free(p);
+}
+void operator delete[](void* p) noexcept {
+    std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+    std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+    std::free(p);
+}
 
 #if !defined(__SANITIZE_ADDRESS__)
 // glibc's own entry points, under the names it exports for exactly this use.
@@ -89,7 +99,8 @@ TEST(RtLoopAllocation, NoCycleAllocatesOnAnyPath) {
             const bool go_on = loop.cycle();
             g_counting = false;
             ASSERT_TRUE(go_on);
-            while (loop.pop_snapshot(s)) saw[static_cast<int>(s.estimate.state)] = true;
+            while (loop.pop_snapshot(s))
+                saw[static_cast<int>(s.estimate.state)] = true;
             while (loop.pop_result(r)) {
             }
         }
@@ -104,17 +115,17 @@ TEST(RtLoopAllocation, NoCycleAllocatesOnAnyPath) {
     };
 
     post(daemon::RtCommandKind::valve, 100.0, 10);  // refused: STARTING
-    cycle(60);                                       // STARTING → MONITORING
-    post(daemon::RtCommandKind::valve, 100.0, 30);   // accepted; expires in 30 cycles
+    cycle(60);                                      // STARTING → MONITORING
+    post(daemon::RtCommandKind::valve, 100.0, 30);  // accepted; expires in 30 cycles
     cycle(40);
     post(daemon::RtCommandKind::valve, 100.0, 100000);
-    cycle(400);                                     // LEAK → ISOLATED
+    cycle(400);  // LEAK → ISOLATED
     post(daemon::RtCommandKind::ack, 0, 0);
-    post(daemon::RtCommandKind::ack, 0, 0);         // refused: acknowledged already
-    post(daemon::RtCommandKind::valve, 50.0, 10);   // refused: alarm active
-    post(daemon::RtCommandKind::valve, 0.0, 0);     // closing: accepted
+    post(daemon::RtCommandKind::ack, 0, 0);        // refused: acknowledged already
+    post(daemon::RtCommandKind::valve, 50.0, 10);  // refused: alarm active
+    post(daemon::RtCommandKind::valve, 0.0, 0);    // closing: accepted
     cycle(5);
-    daq.open_loop_h_out = true;                     // FAULT
+    daq.open_loop_h_out = true;  // FAULT
     cycle(5);
     daq.open_loop_h_out = false;
     daq.fail_reads = cfg.daq.max_consecutive_failures + 2;  // safe outputs, parked DAQ
@@ -133,11 +144,13 @@ TEST(RtLoopAllocation, NoCycleAllocatesOnAnyPath) {
     daemon::RtLoop fast(cfg, daq, real);
     fast.begin();
     g_counting = true;
-    for (int i = 0; i < 10; ++i) (void)fast.cycle();
+    for (int i = 0; i < 10; ++i)
+        (void)fast.cycle();
     g_counting = false;
 
     EXPECT_EQ(g_allocations.load(), 0) << "a cycle allocated (" << cycles << " cycles)";
-    for (int st = 0; st < 5; ++st) EXPECT_TRUE(saw[st]) << "state " << st << " not exercised";
+    for (int st = 0; st < 5; ++st)
+        EXPECT_TRUE(saw[st]) << "state " << st << " not exercised";
     if (!counts_malloc) GTEST_LOG_(INFO) << "sanitizer build: malloc itself not counted";
 }
 

@@ -1,10 +1,10 @@
 // The real-time loop's cycle on the FakeDaq: snapshots, commands and their results, the safe
 // outputs after K failures or missed deadlines, the DAQ handed over for reopening, the ring.
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <thread>
+
+#include <gtest/gtest.h>
 
 #include "daemon_test_support.hpp"
 #include "leakd/common/config.hpp"
@@ -57,7 +57,8 @@ struct Rig {
         }
     }
     void run_until(core::EngineState st, int limit = 5000) {
-        for (int i = 0; i < limit && last.estimate.state != st; ++i) run(1);
+        for (int i = 0; i < limit && last.estimate.state != st; ++i)
+            run(1);
         ASSERT_EQ(last.estimate.state, st);
     }
     daemon::RtResult command(RtCommand c) {
@@ -200,7 +201,8 @@ TEST(RtLoop, MissedDeadlinesSkipWholePeriodsAndKOfThemGoSafe) {
     // The cycle index counts the skipped periods: time stays the plant's.
     EXPECT_GE(r.last.cycle - cycle_before, 3u * static_cast<std::uint64_t>(k));
     r.daq.slow_read_ns = 0;
-    for (int i = 0; i < 100 && r.last.safe_reason != SafeReason::none; ++i) r.run(1);
+    for (int i = 0; i < 100 && r.last.safe_reason != SafeReason::none; ++i)
+        r.run(1);
     EXPECT_EQ(r.last.safe_reason, SafeReason::none);  // an on-time cycle ends it
 }
 
@@ -224,7 +226,8 @@ TEST(RtLoop, TheSimulatedClockWaitsForTheSupervisorInsteadOfDropping) {
         if (expected % 500 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     loop.stop();
-    while (!loop.finished()) (void)loop.pop_snapshot(s);
+    while (!loop.finished())
+        (void)loop.pop_snapshot(s);
     rt.join();
     EXPECT_EQ(s.snapshots_dropped, 0u);
     EXPECT_TRUE(loop.finished());
@@ -238,7 +241,8 @@ TEST(RtLoop, TheRealClockDropsSnapshotsRatherThanWait) {
     test::FakeDaq daq(cfg);
     RtLoop loop(cfg, daq, o);
     loop.begin();
-    for (int i = 0; i < 20; ++i) ASSERT_TRUE(loop.cycle());  // nobody drains the ring
+    for (int i = 0; i < 20; ++i)
+        ASSERT_TRUE(loop.cycle());  // nobody drains the ring
     EXPECT_EQ(loop.heartbeat(), 20u);
     Snapshot s, last;
     int n = 0;

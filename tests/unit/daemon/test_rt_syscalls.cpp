@@ -8,10 +8,11 @@
 // The fake DAQ and SimDaq (the simulated plant) do no I/O of their own, so the filter allows
 // nothing for them; ComediDaq's read/write add one ioctl (COMEDI_INSNLIST) each.
 
-#include <gtest/gtest.h>
+#include <functional>
 #include <linux/audit.h>
 #include <linux/filter.h>
 #include <linux/seccomp.h>
+#include <memory>
 #include <signal.h>
 #include <stddef.h>
 #include <sys/mman.h>
@@ -19,10 +20,9 @@
 #include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <functional>
-#include <memory>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "fake_daq.hpp"
 #include "leakd/common/config.hpp"

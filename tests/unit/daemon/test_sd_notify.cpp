@@ -1,15 +1,15 @@
 // systemd's notify protocol against a real notify socket: READY=1 once the first cycle ran,
 // STATUS= lines, WATCHDOG=1 only while the real-time heartbeat advances, STOPPING=1.
 
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-#include <sys/socket.h>
-#include <sys/un.h>
-
 #include <chrono>
 #include <cstdlib>
 #include <string>
+#include <sys/socket.h>
+#include <sys/un.h>
 #include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 
 #include "daemon_test_support.hpp"
 #include "leakd/daemon/systemd_notifier.hpp"
@@ -21,7 +21,7 @@ namespace {
 
 /// A datagram socket bound where NOTIFY_SOCKET points, as systemd has it.
 class NotifySocket {
-public:
+  public:
     explicit NotifySocket(const std::string& path) : path_(path) {
         fd_ = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
         sockaddr_un a{};
@@ -53,7 +53,7 @@ public:
         return "";
     }
 
-private:
+  private:
     std::string path_;
     int fd_ = -1;
     bool bound_ = false;
@@ -61,7 +61,8 @@ private:
 
 int count(const std::vector<std::string>& msgs, const std::string& what) {
     int n = 0;
-    for (const auto& m : msgs) n += m.find(what) != std::string::npos;
+    for (const auto& m : msgs)
+        n += m.find(what) != std::string::npos;
     return n;
 }
 
@@ -71,9 +72,8 @@ TEST(SdNotify, ReadyStatusWatchdogWhileTheLoopRunsAndStopping) {
     ASSERT_TRUE(notify.bound());
     ::setenv("NOTIFY_SOCKET", (dir / "notify.sock").c_str(), 1);
     ::setenv("WATCHDOG_USEC", "200000", 1);  // a ping every 0.1 s
-    const std::string cfg = test::write_config(dir, [](YAML::Node& r) {
-        r["daemon"]["status_period_s"] = 0.2;
-    });
+    const std::string cfg =
+        test::write_config(dir, [](YAML::Node& r) { r["daemon"]["status_period_s"] = 0.2; });
     {
         // The real clock, a hundred times faster than the plant: 1.18 ms cycles.
         test::RunningDaemon d(test::options(dir, cfg, /*simulated=*/false, 100.0));

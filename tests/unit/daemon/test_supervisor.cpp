@@ -3,14 +3,14 @@
 // (many clients, a client that never reads, garbage, 1 MiB lines, connect storms) that must
 // not stop others being served nor make the loop miss a deadline.
 
-#include <gmock/gmock.h>
-#include <grp.h>
-#include <gtest/gtest.h>
-#include <sys/wait.h>
-
 #include <atomic>
 #include <filesystem>
+#include <grp.h>
+#include <sys/wait.h>
 #include <thread>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 
 #include "daemon_test_support.hpp"
 
@@ -84,7 +84,8 @@ TEST(Supervisor, SubscriptionsDeliverDecimatedEstimatesAndTheCurrentState) {
     RunningDaemon d(test::options(dir, quick_config(dir)));
     LineClient c(dir / "leakd.sock");
     (void)c.line();
-    const json r = c.request(R"({"cmd":"subscribe","topics":["estimate","state"],"decimation":10,"id":1})");
+    const json r =
+        c.request(R"({"cmd":"subscribe","topics":["estimate","state"],"decimation":10,"id":1})");
     ASSERT_EQ(r["ok"], true) << r.dump();
     EXPECT_EQ(r["result"]["decimation"], 10);
     const json st = c.next("state");
@@ -108,8 +109,10 @@ TEST(Supervisor, TheValveWorkflowOnTheTestDouble) {
     (void)c.line();
     // Too early: the warm-up is not over (or already over on a fast machine).
     ASSERT_TRUE(wait_state(c, "MONITORING"));
-    ASSERT_EQ(c.request(R"({"cmd":"subscribe","topics":["alarm","valve","state"],"id":0})")["ok"], true);
-    json r = c.request(R"({"cmd":"valve","valve":"V-1","open_percent":100,"duration_s":2000,"id":1})");
+    ASSERT_EQ(c.request(R"({"cmd":"subscribe","topics":["alarm","valve","state"],"id":0})")["ok"],
+              true);
+    json r =
+        c.request(R"({"cmd":"valve","valve":"V-1","open_percent":100,"duration_s":2000,"id":1})");
     ASSERT_EQ(r["ok"], true) << r.dump();
     EXPECT_DOUBLE_EQ(r["result"]["duration_s"].get<double>(), 900.0);  // capped by the config
     EXPECT_EQ(r["result"]["capped"], true);
@@ -145,8 +148,8 @@ TEST(Supervisor, TheValveWorkflowOnTheTestDouble) {
 TEST(Supervisor, ValveTestsNeedTheConfigsPermission) {
     TempDir dir;
     RunningDaemon d(test::options(dir, quick_config(dir, [](YAML::Node& r) {
-        r["daemon"]["valve_tests"]["allowed"] = false;
-    })));
+                                      r["daemon"]["valve_tests"]["allowed"] = false;
+                                  })));
     LineClient c(dir / "leakd.sock");
     (void)c.line();
     const json r = c.request(R"({"cmd":"valve","valve":"V-1","open_percent":100,"id":1})");
@@ -175,7 +178,8 @@ std::string request_as(const std::string& socket, uid_t id, gid_t gid, std::vect
     std::string got;
     char buf[4096];
     ssize_t n;
-    while ((n = read(p[0], buf, sizeof buf)) > 0) got.append(buf, static_cast<std::size_t>(n));
+    while ((n = read(p[0], buf, sizeof buf)) > 0)
+        got.append(buf, static_cast<std::size_t>(n));
     ::close(p[0]);
     waitpid(pid, nullptr, 0);
     return got;
@@ -188,12 +192,13 @@ TEST(Supervisor, AValveCommandFromOutsideTheOperatorGroupIsRefused) {
     const gid_t operators = ng->gr_gid;
     TempDir dir;
     RunningDaemon d(test::options(dir, quick_config(dir, [](YAML::Node& r) {
-        r["daemon"]["socket"]["mode"] = "0666";
-        r["daemon"]["operator_group"] = "nogroup";
-    })));
+                                      r["daemon"]["socket"]["mode"] = "0666";
+                                      r["daemon"]["operator_group"] = "nogroup";
+                                  })));
     const std::string sock = dir / "leakd.sock";
     // uid 65534 in neither group: refused, for valves and for ack/rearm; status is for anyone.
-    std::string r = request_as(sock, 65534, 12345, {}, R"({"cmd":"valve","valve":"V-1","open_percent":100,"id":1})");
+    std::string r = request_as(sock, 65534, 12345, {},
+                               R"({"cmd":"valve","valve":"V-1","open_percent":100,"id":1})");
     EXPECT_THAT(r, HasSubstr("\"ok\":false"));
     EXPECT_THAT(r, HasSubstr("permission denied: uid 65534"));
     r = request_as(sock, 65534, 12345, {}, R"({"cmd":"ack","id":2})");
@@ -202,16 +207,19 @@ TEST(Supervisor, AValveCommandFromOutsideTheOperatorGroupIsRefused) {
     EXPECT_THAT(r, HasSubstr("\"ok\":true"));
     // In the operator group through a supplementary group: the command gets past the check
     // (then refused by the rules or accepted; either way not for permission).
-    r = request_as(sock, 65534, 12345, {operators}, R"({"cmd":"valve","valve":"V-1","open_percent":0,"id":4})");
+    r = request_as(sock, 65534, 12345, {operators},
+                   R"({"cmd":"valve","valve":"V-1","open_percent":0,"id":4})");
     EXPECT_THAT(r, testing::Not(HasSubstr("permission denied")));
     EXPECT_THAT(r, HasSubstr("\"ok\":true"));
-    r = request_as(sock, 65534, operators, {}, R"({"cmd":"valve","valve":"V-1","open_percent":0,"id":5})");
+    r = request_as(sock, 65534, operators, {},
+                   R"({"cmd":"valve","valve":"V-1","open_percent":0,"id":5})");
     EXPECT_THAT(r, HasSubstr("\"ok\":true"));  // primary group
 }
 
 TEST(Supervisor, ABadReloadKeepsTheRunningConfigurationAGoodOneApplies) {
     TempDir dir;
-    const std::string cfg = quick_config(dir, [](YAML::Node& r) { r["recording"]["enabled"] = true; });
+    const std::string cfg =
+        quick_config(dir, [](YAML::Node& r) { r["recording"]["enabled"] = true; });
     RunningDaemon d(test::options(dir, cfg));
     LineClient c(dir / "leakd.sock");
     (void)c.line();
@@ -221,30 +229,35 @@ TEST(Supervisor, ABadReloadKeepsTheRunningConfigurationAGoodOneApplies) {
     d.reload();
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     EXPECT_EQ(status_of(c)["valve_tests"]["allowed"], true);  // kept
-    const std::string off = test::write_config(dir, [](YAML::Node& r) {
-        r["detector"]["startup_s"] = 5.0;
-        r["daemon"]["valve_tests"]["allowed"] = false;
-    }, "config/prototype.yaml", "leakd.yaml");
+    const std::string off = test::write_config(
+        dir,
+        [](YAML::Node& r) {
+            r["detector"]["startup_s"] = 5.0;
+            r["daemon"]["valve_tests"]["allowed"] = false;
+        },
+        "config/prototype.yaml", "leakd.yaml");
     d.reload();
-    EXPECT_TRUE(test::eventually([&] { return status_of(c)["valve_tests"]["allowed"] == false; }, 5));
+    EXPECT_TRUE(
+        test::eventually([&] { return status_of(c)["valve_tests"]["allowed"] == false; }, 5));
     const json r = c.request(R"({"cmd":"valve","valve":"V-1","open_percent":100,"id":1})");
     EXPECT_THAT(r["error"].get<std::string>(), HasSubstr("not allowed"));
     // The recording was reopened: a second file.
     std::size_t n = 0;
-    for (const auto& e : std::filesystem::directory_iterator(dir / "rec")) n += e.is_regular_file();
+    for (const auto& e : std::filesystem::directory_iterator(dir / "rec"))
+        n += e.is_regular_file();
     EXPECT_GE(n, 2u);
 }
 
 TEST(Supervisor, StoppingPutsTheValvesSafeFlushesAndRemovesTheSocket) {
     TempDir dir;
-    RunningDaemon d(test::options(dir, quick_config(dir, [](YAML::Node& r) {
-        r["recording"]["enabled"] = true;
-    })));
+    RunningDaemon d(test::options(
+        dir, quick_config(dir, [](YAML::Node& r) { r["recording"]["enabled"] = true; })));
     {
         LineClient c(dir / "leakd.sock");
         (void)c.line();
         ASSERT_TRUE(wait_state(c, "MONITORING"));
-        ASSERT_EQ(c.request(R"({"cmd":"valve","valve":"V-1","open_percent":100,"id":1})")["ok"], true);
+        ASSERT_EQ(c.request(R"({"cmd":"valve","valve":"V-1","open_percent":100,"id":1})")["ok"],
+                  true);
     }
     EXPECT_EQ(d.stop(), 0);
     EXPECT_FALSE(std::filesystem::exists(dir / "leakd.sock"));
@@ -264,13 +277,17 @@ TEST(Supervisor, AbuseDoesNotStopOthersBeingServedNorMissADeadline) {
     TempDir dir;
     // The real clock at the plant's period, real-time scheduling. Small client buffers, so
     // that a client that does not read loses messages within the test.
-    RunningDaemon d(test::options(dir, quick_config(dir, [](YAML::Node& r) {
-                                      r["daemon"]["clients"]["queue_messages"] = 16;
-                                      // The storm's connections come and go faster than any
-                                      // limit of 128 would notice: room for them.
-                                      r["daemon"]["clients"]["max_clients"] = 1000;
-                                      r["daemon"]["clients"]["socket_buffer_bytes"] = 4096;
-                                  }),
+    RunningDaemon d(test::options(dir,
+                                  quick_config(dir,
+                                               [](YAML::Node& r) {
+                                                   r["daemon"]["clients"]["queue_messages"] = 16;
+                                                   // The storm's connections come and go faster
+                                                   // than any limit of 128 would notice: room for
+                                                   // them.
+                                                   r["daemon"]["clients"]["max_clients"] = 1000;
+                                                   r["daemon"]["clients"]["socket_buffer_bytes"] =
+                                                       4096;
+                                               }),
                                   /*simulated=*/false, 1.0));
     const std::string sock = dir / "leakd.sock";
     LineClient good(sock);
@@ -282,11 +299,13 @@ TEST(Supervisor, AbuseDoesNotStopOthersBeingServedNorMissADeadline) {
     for (int i = 0; i < 100; ++i) {
         crowd.push_back(std::make_unique<LineClient>(sock));
         ASSERT_TRUE(crowd.back()->connected()) << i;
-        crowd.back()->send(R"({"cmd":"subscribe","topics":["all"],"id":1})" "\n");
+        crowd.back()->send(R"({"cmd":"subscribe","topics":["all"],"id":1})"
+                           "\n");
     }
     // One that subscribes to everything and never reads.
     LineClient mute(sock);
-    mute.send(R"({"cmd":"subscribe","topics":["all"],"decimation":1,"id":1})" "\n");
+    mute.send(R"({"cmd":"subscribe","topics":["all"],"decimation":1,"id":1})"
+              "\n");
 
     std::atomic<bool> done{false};
     std::thread storm([&] {  // connect/disconnect storm, garbage, 1 MiB lines
@@ -304,7 +323,8 @@ TEST(Supervisor, AbuseDoesNotStopOthersBeingServedNorMissADeadline) {
         const json r = good.request(R"({"cmd":"status","id":7})", 5.0);
         ASSERT_TRUE(r.is_object()) << "no reply to status " << i;
         EXPECT_EQ(r["ok"], true);
-        EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
+        EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                  2.0);
         std::this_thread::sleep_for(std::chrono::milliseconds(25));
     }
     done = true;
@@ -320,11 +340,13 @@ TEST(Supervisor, AbuseDoesNotStopOthersBeingServedNorMissADeadline) {
     EXPECT_EQ(big.next("reply")["id"], "after");
 
     // The crowd was served too.
-    for (int i = 0; i < 100; i += 9) EXPECT_TRUE(crowd[static_cast<std::size_t>(i)]->next("estimate", 5).is_object()) << i;
+    for (int i = 0; i < 100; i += 9)
+        EXPECT_TRUE(crowd[static_cast<std::size_t>(i)]->next("estimate", 5).is_object()) << i;
     const json st = status_of(good);
     EXPECT_GE(st["clients"]["connected"].get<int>(), 102);
     EXPECT_GT(st["clients"]["messages_dropped"].get<std::uint64_t>(), 0u);  // the mute one's
-    EXPECT_EQ(st["loop"]["deadline_misses"].get<std::uint64_t>(), misses_before) << st["loop"].dump();
+    EXPECT_EQ(st["loop"]["deadline_misses"].get<std::uint64_t>(), misses_before)
+        << st["loop"].dump();
     EXPECT_EQ(st["loop"]["snapshots_dropped"].get<std::uint64_t>(), 0u);
     // The mute client, reading at last, is told how many it lost.
     EXPECT_TRUE(mute.next("dropped", 10).is_object());
@@ -332,9 +354,8 @@ TEST(Supervisor, AbuseDoesNotStopOthersBeingServedNorMissADeadline) {
 
 TEST(Supervisor, ClientsBeyondTheLimitAreToldAndClosed) {
     TempDir dir;
-    RunningDaemon d(test::options(dir, quick_config(dir, [](YAML::Node& r) {
-        r["daemon"]["clients"]["max_clients"] = 3;
-    })));
+    RunningDaemon d(test::options(
+        dir, quick_config(dir, [](YAML::Node& r) { r["daemon"]["clients"]["max_clients"] = 3; })));
     std::vector<std::unique_ptr<LineClient>> held;
     for (int i = 0; i < 3; ++i) {
         held.push_back(std::make_unique<LineClient>(dir / "leakd.sock"));
@@ -347,11 +368,13 @@ TEST(Supervisor, ClientsBeyondTheLimitAreToldAndClosed) {
     EXPECT_THAT((*m)["reason"].get<std::string>(), HasSubstr("too many clients"));
     EXPECT_EQ(extra.line(), "<closed>");
     held.pop_back();
-    EXPECT_TRUE(test::eventually([&] {
-        LineClient again(dir / "leakd.sock");
-        const auto h = protocol::parse_message(again.line());
-        return h && (*h)["type"] == "hello";
-    }, 5));
+    EXPECT_TRUE(test::eventually(
+        [&] {
+            LineClient again(dir / "leakd.sock");
+            const auto h = protocol::parse_message(again.line());
+            return h && (*h)["type"] == "hello";
+        },
+        5));
 }
 
 }  // namespace

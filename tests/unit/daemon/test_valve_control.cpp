@@ -1,18 +1,18 @@
 // The valve-test rules of docs/protocol.md: what opens, what is refused, what closes by itself.
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "leakd/common/daq_config.hpp"
 #include "leakd/daemon/valve_control.hpp"
 
 using namespace leakd;
+using core::EngineState;
 using daemon::RtCommand;
 using daemon::RtRefusal;
 using daemon::SafeReason;
 using daemon::ValveChange;
-using core::EngineState;
 
 namespace {
 
@@ -44,7 +44,8 @@ struct Rig {
 
 TEST(ValveControl, OpensForItsDurationThenClosesByItself) {
     Rig r;
-    const auto res = r.v.apply(open(0, 100, 10), EngineState::monitoring, false, SafeReason::none, 100, 50.0);
+    const auto res =
+        r.v.apply(open(0, 100, 10), EngineState::monitoring, false, SafeReason::none, 100, 50.0);
     ASSERT_TRUE(res.ok);
     EXPECT_DOUBLE_EQ(res.expires_t_s, 55.0);  // 10 cycles of 0.5 s
     EXPECT_DOUBLE_EQ(r.v.percent()[0], 100.0);
@@ -75,17 +76,21 @@ TEST(ValveControl, OpeningIsRefusedWhenItWouldMisleadOrIsUnsafe) {
     EXPECT_EQ(refusal(EngineState::fault, true, SafeReason::none), RtRefusal::alarm_active);
     EXPECT_EQ(refusal(EngineState::starting, false, SafeReason::none), RtRefusal::starting);
     EXPECT_EQ(refusal(EngineState::fault, false, SafeReason::none), RtRefusal::fault);
-    EXPECT_EQ(refusal(EngineState::monitoring, false, SafeReason::daq_failures), RtRefusal::outputs_safe);
+    EXPECT_EQ(refusal(EngineState::monitoring, false, SafeReason::daq_failures),
+              RtRefusal::outputs_safe);
     EXPECT_EQ(refusal(EngineState::monitoring, false, SafeReason::none), RtRefusal::none);
     EXPECT_DOUBLE_EQ(r.v.percent()[0], 50.0);
-    EXPECT_EQ(r.v.apply(open(7, 50, 10), EngineState::monitoring, false, SafeReason::none, 1, 0.5).refusal,
+    EXPECT_EQ(r.v.apply(open(7, 50, 10), EngineState::monitoring, false, SafeReason::none, 1, 0.5)
+                  .refusal,
               RtRefusal::no_output);
 }
 
 TEST(ValveControl, ClosingIsAlwaysAcceptedAlsoDuringAnAlarm) {
     Rig r;
-    ASSERT_TRUE(r.v.apply(open(0, 100, 1000), EngineState::monitoring, false, SafeReason::none, 1, 0).ok);
-    ASSERT_TRUE(r.v.apply(open(1, 30, 1000), EngineState::monitoring, false, SafeReason::none, 1, 0).ok);
+    ASSERT_TRUE(
+        r.v.apply(open(0, 100, 1000), EngineState::monitoring, false, SafeReason::none, 1, 0).ok);
+    ASSERT_TRUE(
+        r.v.apply(open(1, 30, 1000), EngineState::monitoring, false, SafeReason::none, 1, 0).ok);
     // The alarm comes; the operator closes V-1 only.
     const auto c = r.v.apply(open(0, 0, 0), EngineState::isolated, true, SafeReason::none, 5, 2.5);
     EXPECT_TRUE(c.ok);
@@ -106,7 +111,8 @@ TEST(ValveControl, ClosingIsAlwaysAcceptedAlsoDuringAnAlarm) {
 
 TEST(ValveControl, GoingSafeEndsEveryTest) {
     Rig r;
-    ASSERT_TRUE(r.v.apply(open(0, 100, 1000), EngineState::monitoring, false, SafeReason::none, 1, 0).ok);
+    ASSERT_TRUE(
+        r.v.apply(open(0, 100, 1000), EngineState::monitoring, false, SafeReason::none, 1, 0).ok);
     r.v.go_safe();
     EXPECT_DOUBLE_EQ(r.v.percent()[0], r.outputs.safe_percent(0));
     daemon::Snapshot s;

@@ -18,17 +18,17 @@ struct SocketConfig {
 
 /// Valve test commands from the socket.
 struct ValveTestConfig {
-    bool allowed = false;           ///< refused unless the site says so
-    double max_duration_s = 900.0;  ///< a command's duration is capped at this
+    bool allowed = false;               ///< refused unless the site says so
+    double max_duration_s = 900.0;      ///< a command's duration is capped at this
     double default_duration_s = 300.0;  ///< when a command gives none
 };
 
 /// The real-time thread (ARCHITECTURE.md "Threads of leakd").
 struct RtConfig {
-    int priority = 80;          ///< SCHED_FIFO priority, 1..99
-    bool required = false;      ///< refuse to start without SCHED_FIFO and locked memory
-    std::vector<int> cpus;      ///< CPU affinity; empty: any CPU
-    bool lock_memory = true;    ///< mlockall(MCL_CURRENT | MCL_FUTURE)
+    int priority = 80;        ///< SCHED_FIFO priority, 1..99
+    bool required = false;    ///< refuse to start without SCHED_FIFO and locked memory
+    std::vector<int> cpus;    ///< CPU affinity; empty: any CPU
+    bool lock_memory = true;  ///< mlockall(MCL_CURRENT | MCL_FUTURE)
     std::int64_t stack_prefault_bytes = 256 * 1024;  ///< stack touched before the first cycle
     /// Consecutive missed deadlines after which the outputs go to their safe values.
     int max_consecutive_misses = 5;
@@ -49,9 +49,9 @@ struct DaemonConfig {
     ValveTestConfig valve_tests;
     RtConfig rt;
     ClientLimits clients;
-    int estimate_decimation = 1;  ///< default for `subscribe` without a decimation
-    double status_period_s = 5.0; ///< how often STATUS= is sent to systemd
-    std::string log_file;         ///< empty: journald under systemd, else stderr
+    int estimate_decimation = 1;   ///< default for `subscribe` without a decimation
+    double status_period_s = 5.0;  ///< how often STATUS= is sent to systemd
+    std::string log_file;          ///< empty: journald under systemd, else stderr
     std::string log_level = "info";
 };
 
@@ -61,8 +61,8 @@ struct RecordingConfig {
     std::string dir = "/var/lib/leakd/recordings";
     std::int64_t max_file_bytes = 256LL * 1024 * 1024;  ///< rotate beyond this size
     double max_file_age_s = 86400.0;                    ///< rotate after this wall time
-    double flush_period_s = 1.0;  ///< a crash loses at most this much
-    int max_files = 0;            ///< oldest recordings deleted beyond this count; 0 keeps all
+    double flush_period_s = 1.0;                        ///< a crash loses at most this much
+    int max_files = 0;  ///< oldest recordings deleted beyond this count; 0 keeps all
 };
 
 }  // namespace leakd::common

@@ -27,7 +27,9 @@ inline constexpr const char* default_socket_path = "/run/leakd/leakd.sock";
 enum class Topic : std::uint8_t { estimate, alarm, isolation, fault, state, valve, log };
 inline constexpr std::size_t topic_count = 7;
 using TopicMask = std::uint32_t;
-inline constexpr TopicMask bit(Topic t) { return 1u << static_cast<unsigned>(t); }
+inline constexpr TopicMask bit(Topic t) {
+    return 1u << static_cast<unsigned>(t);
+}
 inline constexpr TopicMask all_topics = (1u << topic_count) - 1;
 
 std::string_view topic_name(Topic t);
@@ -70,8 +72,14 @@ struct RequestError {
     std::string message;
 };
 
+/// Deepest nesting of arrays and objects a request may have. A request needs 2; the bound
+/// keeps an echoed id from exhausting the stack in nlohmann::json's recursive copy and dump.
+inline constexpr int max_request_depth = 64;
+
 /// Parses one line (without its newline). Strict: an unknown key, a wrong type or a value out
-/// of range is an error naming the key, so that a typo never does something else.
+/// of range is an error naming the key, so that a typo never does something else. Never
+/// throws: a line that is not JSON, has a number beyond a double or nests deeper than
+/// max_request_depth is a RequestError too.
 std::variant<Request, RequestError> parse_request(std::string_view line);
 
 /// One request line, newline included.

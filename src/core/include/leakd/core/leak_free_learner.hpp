@@ -32,6 +32,14 @@ struct LearnerParams {
     double reynolds_per_flow = 0.0;      ///< D/(A·ν)
     double exponent = 0.2;               ///< power law's n
     double shape_time_constant_s = 60.0;  ///< data behind the shape, chosen once
+    /// The law is learnt from the steady-state equation the isolation solves,
+    /// Hin − Hout = K·Z·f(Q)·Q|Q| with K = 1/(2gDA²), on steady samples only (a filtered head
+    /// changing faster than max_head_rate is a transient; holdoff after one), so that the
+    /// learnt law and the isolation agree to the last digit. 0 for K: learn f̂ instead.
+    double k_s2_m5 = 0.0;
+    double length_m = 0.0;
+    double max_head_rate_ms = 0.02;
+    double holdoff_s = 15.0;
 };
 
 /// One sample as the learner sees it.
@@ -110,6 +118,9 @@ private:
     FrictionLaw shape_;                     ///< absolute shape, fixed once chosen
     std::size_t shape_after_;
     bool shape_chosen_ = false;
+    std::size_t holdoff_samples_, holdoff_left_ = 0, steady_samples_ = 0;
+    bool have_prev_ = false;
+    double prev_h_in_ = 0.0, prev_h_out_ = 0.0;
     std::size_t learnt_ = 0;
 };
 

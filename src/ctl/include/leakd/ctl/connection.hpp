@@ -12,12 +12,12 @@ namespace leakd::ctl {
 
 /// leakd cannot be reached (exit code 3): the message names the socket path.
 class Unreachable : public std::runtime_error {
-public:
+  public:
     using std::runtime_error::runtime_error;
 };
 
 class Connection {
-public:
+  public:
     /// Connects and reads the hello. Throws Unreachable.
     Connection(const std::string& socket_path, double timeout_s);
     ~Connection();
@@ -37,7 +37,7 @@ public:
     /// Unreachable on timeout or when the connection closes.
     protocol::json request(const protocol::Command& command, double timeout_s);
 
-private:
+  private:
     std::string path_;
     int fd_ = -1;
     std::string buffer_;

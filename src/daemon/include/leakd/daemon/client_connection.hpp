@@ -6,11 +6,10 @@
 // replies are never dropped: instead leakd stops reading from a client that lets replies pile
 // up unread.
 
-#include <sys/types.h>
-
 #include <cstdint>
 #include <deque>
 #include <string>
+#include <sys/types.h>
 #include <vector>
 
 #include "leakd/common/protocol.hpp"
@@ -19,7 +18,7 @@
 namespace leakd::daemon {
 
 class ClientConnection {
-public:
+  public:
     ClientConnection(int fd, std::uint64_t id, PeerCredentials peer, std::size_t max_line,
                      std::size_t queue_limit);
     ~ClientConnection();
@@ -42,7 +41,9 @@ public:
     [[nodiscard]] bool wants_write() const { return !queue_.empty(); }
     /// The client does not read its replies: stop reading its commands for now. Events never
     /// fill the queue beyond its limit, so only unread replies get it past the allowance.
-    [[nodiscard]] bool input_paused() const { return queue_.size() >= queue_limit_ + reply_allowance; }
+    [[nodiscard]] bool input_paused() const {
+        return queue_.size() >= queue_limit_ + reply_allowance;
+    }
     static constexpr std::size_t reply_allowance = 64;
 
     [[nodiscard]] int fd() const { return fd_; }
@@ -55,11 +56,11 @@ public:
     // Subscriptions (managed by the supervisor).
     protocol::TopicMask topics = 0;
     int decimation = 1;
-    int in_flight = 0;     ///< commands waiting for the real-time loop
-    bool epollout = false; ///< EPOLLOUT is armed
-    bool epollin = true;   ///< EPOLLIN is armed
+    int in_flight = 0;      ///< commands waiting for the real-time loop
+    bool epollout = false;  ///< EPOLLOUT is armed
+    bool epollin = true;    ///< EPOLLIN is armed
 
-private:
+  private:
     void maybe_tell_dropped(double t_s);
 
     int fd_;

@@ -10,7 +10,7 @@
 namespace leakd::daemon {
 
 class CycleClock {
-public:
+  public:
     /// `period_ns` of wall time per cycle (the sample period divided by a time scale).
     CycleClock(std::int64_t period_ns, bool simulated) noexcept
         : period_ns_(period_ns), simulated_(simulated) {}
@@ -32,7 +32,7 @@ public:
     [[nodiscard]] bool simulated() const noexcept { return simulated_; }
     [[nodiscard]] std::int64_t deadline_ns() const noexcept { return deadline_ns_; }
 
-private:
+  private:
     std::int64_t period_ns_;
     bool simulated_;
     std::int64_t deadline_ns_ = 0;

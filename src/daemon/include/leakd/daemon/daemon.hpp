@@ -27,7 +27,7 @@ struct DaemonOptions {
 };
 
 class Daemon {
-public:
+  public:
     Daemon(DaemonOptions options, DaqFactory factory);
     ~Daemon();
     Daemon(const Daemon&) = delete;
@@ -41,7 +41,7 @@ public:
     void request_stop();
     void request_reload();
 
-private:
+  private:
     DaemonOptions options_;
     DaqFactory factory_;
     int control_fd_ = -1;

@@ -20,7 +20,7 @@ struct Event {
 };
 
 class EventPublisher {
-public:
+  public:
     /// `valves`: the output names, in output order.
     explicit EventPublisher(std::vector<std::string> valves);
 
@@ -30,7 +30,7 @@ public:
     /// currents, valve set points, outputs).
     [[nodiscard]] protocol::json estimate(const Snapshot& s) const;
 
-private:
+  private:
     std::vector<std::string> valves_;
     bool first_ = true;
     core::EngineState state_ = core::EngineState::starting;

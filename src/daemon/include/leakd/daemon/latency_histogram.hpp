@@ -19,7 +19,7 @@ struct LatencySummary {
 };
 
 class LatencyHistogram {
-public:
+  public:
     explicit LatencyHistogram(int bins);
 
     /// Real-time path: one sample in nanoseconds (negative counts as 0).
@@ -29,12 +29,16 @@ public:
         auto bump = [](std::atomic<std::uint64_t>& a) {
             a.store(a.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
         };
-        if (us < bins_.size()) bump(bins_[us]);
-        else bump(overflows_);
+        if (us < bins_.size())
+            bump(bins_[us]);
+        else
+            bump(overflows_);
         bump(count_);
         sum_ns_.store(sum_ns_.load(std::memory_order_relaxed) + v, std::memory_order_relaxed);
-        if (v > max_ns_.load(std::memory_order_relaxed)) max_ns_.store(v, std::memory_order_relaxed);
-        if (v < min_ns_.load(std::memory_order_relaxed)) min_ns_.store(v, std::memory_order_relaxed);
+        if (v > max_ns_.load(std::memory_order_relaxed))
+            max_ns_.store(v, std::memory_order_relaxed);
+        if (v < min_ns_.load(std::memory_order_relaxed))
+            min_ns_.store(v, std::memory_order_relaxed);
     }
 
     /// Readers (the supervisor).
@@ -43,7 +47,7 @@ public:
     [[nodiscard]] std::vector<std::uint64_t> bins() const;
     [[nodiscard]] std::size_t bin_count() const { return bins_.size(); }
 
-private:
+  private:
     std::vector<std::atomic<std::uint64_t>> bins_;
     std::atomic<std::uint64_t> overflows_{0}, count_{0}, sum_ns_{0}, max_ns_{0};
     std::atomic<std::uint64_t> min_ns_{UINT64_MAX};

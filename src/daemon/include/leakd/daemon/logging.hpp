@@ -24,26 +24,26 @@ struct LogLine {
 
 /// The messages logged since the last take(), bounded (the oldest are dropped).
 class LogTap {
-public:
+  public:
     explicit LogTap(std::size_t capacity = 1000) : capacity_(capacity) {}
     void push(LogLine line);
     std::vector<LogLine> take();
 
-private:
+  private:
     std::mutex mutex_;  // spdlog may log from any thread; never the real-time one
     std::deque<LogLine> lines_;
     std::size_t capacity_;
 };
 
 class Logging {
-public:
+  public:
     /// Installs the default logger "leakd".
     Logging(const common::DaemonConfig& config, std::shared_ptr<LogTap> tap);
     /// Reopens the log file (SIGHUP) and applies a new level and file name (a reload).
     void reopen(const common::DaemonConfig& config);
     [[nodiscard]] bool journald() const { return journald_; }
 
-private:
+  private:
     void build(const common::DaemonConfig& config);
     std::shared_ptr<LogTap> tap_;
     bool journald_ = false;

@@ -3,10 +3,9 @@
 // peer may operate valves: root, or a member of the operator group (primary or
 // supplementary).
 
-#include <sys/types.h>
-
 #include <optional>
 #include <string>
+#include <sys/types.h>
 #include <vector>
 
 namespace leakd::daemon {

@@ -17,7 +17,7 @@
 namespace leakd::daemon {
 
 class Recorder {
-public:
+  public:
     /// `valves`: the names of the outputs, in output order (their columns).
     Recorder(common::RecordingConfig config, std::vector<std::string> valves);
     ~Recorder();
@@ -51,7 +51,7 @@ public:
     /// The header line (without newline), for the docs and tests.
     [[nodiscard]] std::string header() const;
 
-private:
+  private:
     void open_file();
     void prune();
 

@@ -15,22 +15,22 @@ enum class RtCommandKind : std::uint8_t { valve, ack, rearm };
 struct RtCommand {
     std::uint64_t token = 0;  ///< the supervisor's, echoed in the result
     RtCommandKind kind = RtCommandKind::valve;
-    bool all_outputs = false;   ///< valve: every output (closing only)
-    std::uint8_t output = 0;    ///< valve: index in the OutputFrame
-    double open_percent = 0.0;  ///< valve: 0..100
+    bool all_outputs = false;           ///< valve: every output (closing only)
+    std::uint8_t output = 0;            ///< valve: index in the OutputFrame
+    double open_percent = 0.0;          ///< valve: 0..100
     std::uint64_t duration_cycles = 0;  ///< valve, opening: cycles until it closes by itself
 };
 
 /// Why the loop refused a command (the supervisor turns it into the reply's text).
 enum class RtRefusal : std::uint8_t {
     none = 0,
-    outputs_safe,       ///< the outputs are held safe (see safe_reason)
-    alarm_active,       ///< opening a test valve while a leak alarm is raised
-    starting,           ///< opening during the warm-up
-    fault,              ///< opening while a signal has failed
-    no_alarm,           ///< ack/rearm without an alarm
+    outputs_safe,  ///< the outputs are held safe (see safe_reason)
+    alarm_active,  ///< opening a test valve while a leak alarm is raised
+    starting,      ///< opening during the warm-up
+    fault,         ///< opening while a signal has failed
+    no_alarm,      ///< ack/rearm without an alarm
     already_acknowledged,
-    no_output,          ///< the output index is not configured
+    no_output,  ///< the output index is not configured
 };
 std::string_view refusal_text(RtRefusal r);
 

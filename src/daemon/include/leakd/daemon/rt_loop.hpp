@@ -31,13 +31,13 @@ namespace leakd::daemon {
 
 struct RtLoopOptions {
     bool simulated_clock = false;
-    double time_scale = 1.0;         ///< real clock: the loop runs this many times faster
+    double time_scale = 1.0;           ///< real clock: the loop runs this many times faster
     std::size_t ring_capacity = 8192;  ///< snapshots in flight to the supervisor
     std::size_t command_capacity = 64;
 };
 
 class RtLoop {
-public:
+  public:
     /// Builds the engine, the conversions and the queues; the DAQ must be configured and
     /// active. Throws (ParameterError, DaqError) on a configuration the engine refuses.
     RtLoop(const common::Config& config, hal::Daq& daq, RtLoopOptions options);
@@ -68,21 +68,27 @@ public:
     [[nodiscard]] std::uint64_t heartbeat() const noexcept {
         return heartbeat_.load(std::memory_order_acquire);
     }
-    [[nodiscard]] bool finished() const noexcept { return finished_.load(std::memory_order_acquire); }
+    [[nodiscard]] bool finished() const noexcept {
+        return finished_.load(std::memory_order_acquire);
+    }
     /// The DAQ is parked: the loop no longer touches it; the supervisor may reopen it and
     /// then call unpark().
-    [[nodiscard]] bool daq_parked() const noexcept { return parked_.load(std::memory_order_acquire); }
+    [[nodiscard]] bool daq_parked() const noexcept {
+        return parked_.load(std::memory_order_acquire);
+    }
     void unpark() noexcept { parked_.store(false, std::memory_order_release); }
 
     [[nodiscard]] const LatencyHistogram& wake_latency() const noexcept { return wake_hist_; }
     [[nodiscard]] const LatencyHistogram& cycle_time() const noexcept { return cycle_hist_; }
     [[nodiscard]] const hal::ValveOutputs& outputs() const noexcept { return outputs_; }
     [[nodiscard]] const core::Engine& engine_for_setup() const noexcept { return engine_; }
-    [[nodiscard]] std::size_t command_capacity() const noexcept { return options_.command_capacity; }
+    [[nodiscard]] std::size_t command_capacity() const noexcept {
+        return options_.command_capacity;
+    }
     [[nodiscard]] double period_s() const noexcept { return period_s_; }
     [[nodiscard]] const RtLoopOptions& options() const noexcept { return options_; }
 
-private:
+  private:
     void read_inputs(Snapshot& s) noexcept;
     void apply_commands(Snapshot& s) noexcept;
     void write_outputs(Snapshot& s) noexcept;

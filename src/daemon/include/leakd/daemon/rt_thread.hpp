@@ -25,7 +25,7 @@ struct RtSetup {
 };
 
 class RtThread {
-public:
+  public:
     /// Starts the thread and waits until it has set itself up (or refused).
     /// `realtime` false (simulated clock): normal scheduling, nothing locked.
     RtThread(RtLoop& loop, const common::RtConfig& config, bool realtime);
@@ -37,7 +37,7 @@ public:
     /// Stops the loop and joins the thread (idempotent).
     void join();
 
-private:
+  private:
     RtLoop& loop_;
     RtSetup setup_;
     std::thread thread_;

@@ -38,9 +38,9 @@ struct Snapshot {
     std::uint64_t cycle = 0;  ///< period index since start (skipped periods included)
     double t_s = 0.0;         ///< plant time of the sample
 
-    core::Sample sample;                              ///< the engine's input (engineering units)
-    std::array<double, hal::input_count> ma{};        ///< loop currents (NaN: replay, failed read)
-    core::Estimate estimate;                          ///< the engine's output
+    core::Sample sample;                        ///< the engine's input (engineering units)
+    std::array<double, hal::input_count> ma{};  ///< loop currents (NaN: replay, failed read)
+    core::Estimate estimate;                    ///< the engine's output
 
     std::uint8_t valve_count = 0;
     std::array<double, hal::max_outputs> valve_percent{};      ///< written this cycle
@@ -56,7 +56,7 @@ struct Snapshot {
     bool input_error = false;   ///< replay: it ended on a corrupt row (Daq::last_error())
 
     std::int64_t wake_latency_ns = 0;
-    std::int64_t cycle_time_ns = 0;  ///< of the previous cycle (this one is not over yet)
+    std::int64_t cycle_time_ns = 0;     ///< of the previous cycle (this one is not over yet)
     std::uint32_t skipped_periods = 0;  ///< periods skipped before this cycle
 
     // running totals

@@ -6,13 +6,12 @@
 // logs and talks to systemd. Nothing it does can stall the real-time loop: the two share
 // only lock-free queues and atomics.
 
-#include <sys/types.h>
-
 #include <cstdint>
 #include <map>
 #include <memory>
 #include <optional>
 #include <string>
+#include <sys/types.h>
 #include <vector>
 
 #include "leakd/common/config.hpp"
@@ -37,7 +36,7 @@ struct Overrides {
 void apply_overrides(common::Config& config, const Overrides& o);
 
 class Supervisor {
-public:
+  public:
     Supervisor(common::Config config, Overrides overrides, RtLoop& loop, hal::Daq& daq,
                Recorder& recorder, Logging& logging, std::shared_ptr<LogTap> tap,
                SystemdNotifier& notifier, int control_fd);
@@ -60,7 +59,7 @@ public:
     static constexpr std::uint64_t request_stop = 1;
     static constexpr std::uint64_t request_reload = 1ull << 32;
 
-private:
+  private:
     struct Pending {
         std::uint64_t client = 0;
         protocol::json id;

@@ -10,7 +10,7 @@
 namespace leakd::daemon {
 
 class SystemdNotifier {
-public:
+  public:
     SystemdNotifier();
 
     [[nodiscard]] bool enabled() const { return enabled_; }
@@ -27,7 +27,7 @@ public:
     [[nodiscard]] std::uint64_t pings() const { return pings_; }
     [[nodiscard]] std::uint64_t withheld() const { return withheld_; }
 
-private:
+  private:
     void send(const std::string& text);
     bool enabled_ = false;
     double watchdog_interval_s_ = 0.0;

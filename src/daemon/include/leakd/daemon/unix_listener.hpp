@@ -2,16 +2,15 @@
 // The listening Unix socket: created with the configured mode and group, refused when
 // another leakd answers on the same path, a stale socket file replaced, removed on close.
 
-#include <sys/types.h>
-
 #include <string>
+#include <sys/types.h>
 
 #include "leakd/common/daemon_config.hpp"
 
 namespace leakd::daemon {
 
 class UnixListener {
-public:
+  public:
     /// Binds and listens (non-blocking, close-on-exec). Throws std::runtime_error naming the
     /// path and the reason.
     explicit UnixListener(const common::SocketConfig& config);
@@ -24,7 +23,7 @@ public:
     /// Closes the socket and removes its file (idempotent).
     void close();
 
-private:
+  private:
     std::string path_;
     int fd_ = -1;
     dev_t dev_ = 0;

@@ -20,12 +20,12 @@
 namespace leakd::daemon {
 
 class ValveControl {
-public:
+  public:
     ValveControl(const hal::ValveOutputs& outputs, double period_s);
 
     /// Applies a valve command at `cycle` given the engine's state; returns the result.
-    RtResult apply(const RtCommand& c, core::EngineState state, bool alarm_latched,
-                   SafeReason safe, std::uint64_t cycle, double t_s) noexcept;
+    RtResult apply(const RtCommand& c, core::EngineState state, bool alarm_latched, SafeReason safe,
+                   std::uint64_t cycle, double t_s) noexcept;
     /// Ends the tests whose time is up (their valve closes); call once per cycle.
     void expire(std::uint64_t cycle) noexcept;
     /// Every output to its safe value, every test ended (once per change of reason).
@@ -40,7 +40,7 @@ public:
     /// Copies this cycle's set points, expiries and changes into `s`, then forgets the changes.
     void report(Snapshot& s) noexcept;
 
-private:
+  private:
     void set(std::size_t i, double percent, ValveChange why) noexcept;
 
     const hal::ValveOutputs& outputs_;

@@ -1,0 +1,16 @@
+# Accuracy study (docs/accuracy.md): experiment 1 with one cause of error switched off in the
+# plant: the noise and the flow dependence of friction together. The template of a sweep (`scripts/accuracy-report`).
+duration_s: 1200
+seed: 1
+pump:
+  - {t_s: 0,   speed: 0.80}
+  - {t_s: 200, speed: 0.86}
+leaks:
+  - {t_s: 600, position_m: 20.0, flow_m3s: 1.0e-4, opening_s: 30}
+plant:
+  friction: {model: constant, f: 0.02125}
+sensors:                    # no white and no slow noise (bias 0, lag and sampling kept)
+  q_in:  {noise_std: 0.0, slow_noise_std: 0.0}
+  q_out: {noise_std: 0.0, slow_noise_std: 0.0}
+  h_in:  {noise_std: 0.0, slow_noise_std: 0.0}
+  h_out: {noise_std: 0.0, slow_noise_std: 0.0}

@@ -1,0 +1,3 @@
+pipe:
+  length_m: 85.0
+  length_m: 86.0

@@ -1,0 +1,3 @@
+pipe: {}
+detector: {}
+alarms: {}

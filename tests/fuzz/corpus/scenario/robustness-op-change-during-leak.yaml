@@ -1,0 +1,10 @@
+# Robustness of issue 4 (the operating point changes while the leak is open). The template of a sweep: experiment 1 (ALGORITHM.md §10, its
+# operating-point change at 200 s), the leak moved and resized by `leaksim sweep`.
+duration_s: 1200
+seed: 1
+pump:
+  - {t_s: 0,   speed: 0.80}
+  - {t_s: 200, speed: 0.86}
+  - {t_s: 800, speed: 0.93}   # after the alarm and the first isolation
+leaks:
+  - {t_s: 600, position_m: 20.0, flow_m3s: 1.0e-4, opening_s: 30}
