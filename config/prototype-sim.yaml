@@ -123,6 +123,6 @@ daemon:                       # leakd on the simulated plant (docs/operations.md
   socket: {path: /run/leakd/leakd.sock, mode: "0660"}   # the demo and the tests pass --socket
   operator_group: leakd-operators
   valve_tests: {allowed: true, max_duration_s: 900, default_duration_s: 600}
-  rt: {priority: 80, required: false, max_consecutive_misses: 5}
+  rt: {priority: 80, required: false, max_consecutive_misses: 5, histogram_bins: 100000}   # 1 us bins to 100 ms
 
 recording: {enabled: true, dir: /var/lib/leakd/recordings, flush_period_s: 1.0}

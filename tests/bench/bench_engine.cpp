@@ -1,35 +1,84 @@
-// Engine step cost for N = 2, 10, 100, 1000 reaches (issue 2 target: N = 2 under 1 µs).
+// Engine step cost (issue 2 target: N = 2 under 1 µs per step, cost linear in N), and the cost
+// of the methods beyond the paper after the alarm (issue 4: within the real-time budget).
 // Run: build/release/tests/bench/bench_engine
 
-#include <benchmark/benchmark.h>
-
 #include <cmath>
+
+#include <benchmark/benchmark.h>
 
 #include "core_test_support.hpp"
 #include "leakd/core/engine.hpp"
 
 namespace {
 
+using leakd::core::Engine;
+using leakd::core::EngineConfig;
+using leakd::core::EngineState;
+
+leakd::core::Sample noisy(const EngineConfig& cfg, long k, double q_in, double q_out) {
+    // Noise-like variation so that nothing is constant-folded or stuck.
+    const double w = 1e-6 * std::sin(0.37 * static_cast<double>(k));
+    return leakd::test::steady_sample(static_cast<double>(k) * cfg.sample_period_s, q_in + w,
+                                      q_out - w, 5.0 + w, 2.0 - w);
+}
+
+EngineConfig improved(EngineConfig cfg) {
+    cfg.learning = true;
+    cfg.learning_time_constant_s = 30.0;
+    cfg.learning_delay_s = 5.0;
+    cfg.learning_min_s = 10.0;
+    cfg.adaptive_threshold = true;
+    cfg.friction_law = leakd::core::FrictionLaw::Kind::swamee_jain;
+    cfg.isolation_method = leakd::core::IsolationMethod::steady_state;
+    cfg.isolation_settle_s = 1.0;
+    return cfg;
+}
+
+/// Before the alarm: MONITORING (the paper's scheme), as in steady operation.
 void BM_EngineStep(benchmark::State& state) {
     const int n = static_cast<int>(state.range(0));
     auto cfg = leakd::test::prototype_engine(n);
     cfg.startup_s = 1.0;
-    leakd::core::Engine engine(cfg);
+    Engine engine(cfg);
     const double q = leakd::test::dw_flow(cfg.pipe, 0.021, 5.0, 2.0);
     long k = 0;
     for (auto _ : state) {
-        // Noise-like variation so that nothing is constant-folded or stuck.
-        const double w = 1e-6 * std::sin(0.37 * static_cast<double>(k));
-        auto s = leakd::test::steady_sample(static_cast<double>(k) * cfg.sample_period_s, q + w,
-                                            q - w, 5.0 + w, 2.0 - w);
-        benchmark::DoNotOptimize(engine.step(s));
+        benchmark::DoNotOptimize(engine.step(noisy(cfg, k, q, q)));
         ++k;
     }
     state.SetItemsProcessed(state.iterations());
     state.SetComplexityN(n);
 }
-
 BENCHMARK(BM_EngineStep)->Arg(2)->Arg(10)->Arg(100)->Arg(1000)->Complexity(benchmark::oN);
+
+/// After the alarm (LEAK/ISOLATED), arg 1: 0 = the paper's scheme, 1 = learning, the friction
+/// law per reach and steady-state isolation.
+void BM_EngineStepAfterAlarm(benchmark::State& state) {
+    const int n = static_cast<int>(state.range(0));
+    auto cfg = leakd::test::prototype_engine(n);
+    cfg.startup_s = 1.0;
+    if (state.range(1) == 1) cfg = improved(cfg);
+    Engine engine(cfg);
+    const double q = leakd::test::dw_flow(cfg.pipe, 0.019, 5.0, 2.0);
+    long k = 0;
+    const long warm = std::lround(30.0 / cfg.sample_period_s);
+    for (; k < warm; ++k)
+        engine.step(noisy(cfg, k, q, q));
+    while (engine.state() != EngineState::leak && k < 20 * warm) {
+        engine.step(noisy(cfg, k, q + 5e-5, q - 5e-5));
+        ++k;
+    }
+    if (engine.state() != EngineState::leak) {
+        state.SkipWithError("no alarm");
+        return;
+    }
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(engine.step(noisy(cfg, k, q + 5e-5, q - 5e-5)));
+        ++k;
+    }
+    state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_EngineStepAfterAlarm)->ArgsProduct({{2, 100}, {0, 1}});
 
 }  // namespace
 

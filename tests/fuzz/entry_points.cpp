@@ -1,10 +1,5 @@
 #include "entry_points.hpp"
 
-#include <sys/ioctl.h>
-#include <sys/mman.h>
-#include <sys/socket.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
@@ -12,6 +7,10 @@
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <sys/ioctl.h>
+#include <sys/mman.h>
+#include <sys/socket.h>
+#include <unistd.h>
 #include <variant>
 
 #include <leakd/common/config.hpp>
@@ -27,7 +26,9 @@ namespace {
 
 namespace protocol = leakd::protocol;
 
-[[noreturn]] void broken(const std::string& what) { throw InvariantBroken(what); }
+[[noreturn]] void broken(const std::string& what) {
+    throw InvariantBroken(what);
+}
 
 [[noreturn]] void system_failed(const char* what) {
     // Not the input's fault: the harness cannot run, which must not pass for a clean run.
@@ -283,9 +284,9 @@ Outcome request(std::string_view line) {
     // The supervisor answers every line; serialising the reply must work for whatever the
     // client sent (its id is echoed).
     if (const auto* err = std::get_if<protocol::RequestError>(&parsed)) {
-        check_message_line(protocol::encode_message(protocol::reply_error(err->id, err->message),
-                                                    1, 0.0),
-                           "reply");
+        check_message_line(
+            protocol::encode_message(protocol::reply_error(err->id, err->message), 1, 0.0),
+            "reply");
         return Outcome::rejected;
     }
     const auto& req = std::get<protocol::Request>(parsed);
@@ -338,12 +339,12 @@ Outcome request_stream(std::string_view data) {
 
     const Framed want = reference_framing(stream, max_line);
     if (got.lines != want.lines)
-        broken("the framing depends on how the stream is split: " +
-               std::to_string(got.lines.size()) + " lines, " + std::to_string(want.lines.size()) +
-               " expected");
+        broken(
+            "the framing depends on how the stream is split: " + std::to_string(got.lines.size()) +
+            " lines, " + std::to_string(want.lines.size()) + " expected");
     if (got.overlong != want.overlong)
-        broken(std::to_string(got.overlong) + " lines too long, " +
-               std::to_string(want.overlong) + " expected");
+        broken(std::to_string(got.overlong) + " lines too long, " + std::to_string(want.overlong) +
+               " expected");
     bool all_accepted = !got.lines.empty();
     for (const std::string& line : got.lines)
         all_accepted = request(line) == Outcome::accepted && all_accepted;
@@ -352,9 +353,9 @@ Outcome request_stream(std::string_view data) {
 
 const std::vector<Target>& targets() {
     static const std::vector<Target> all = {
-        {"config", config},   {"config_overrides", config_overrides},
+        {"config", config},     {"config_overrides", config_overrides},
         {"scenario", scenario}, {"recording", recording},
-        {"request", request}, {"request_stream", request_stream},
+        {"request", request},   {"request_stream", request_stream},
     };
     return all;
 }

@@ -58,34 +58,40 @@ double Group::error_std() const {
         if (r->position_error_m) e.push_back(*r->position_error_m);
     if (e.size() < 2) return 0.0;
     double m = 0;
-    for (double x : e) m += x;
+    for (double x : e)
+        m += x;
     m /= static_cast<double>(e.size());
     double v = 0;
-    for (double x : e) v += (x - m) * (x - m);
+    for (double x : e)
+        v += (x - m) * (x - m);
     return std::sqrt(v / static_cast<double>(e.size() - 1));
 }
 
 double Group::max_delay() const {
     double d = 0;
-    for (const auto* r : runs) d = std::max(d, r->detection_delay_s.value_or(INFINITY));
+    for (const auto* r : runs)
+        d = std::max(d, r->detection_delay_s.value_or(INFINITY));
     return d;
 }
 
 double Group::max_abs_magnitude_error_pct() const {
     double d = 0;
-    for (const auto* r : runs) d = std::max(d, std::abs(r->leak_flow_error_pct.value_or(INFINITY)));
+    for (const auto* r : runs)
+        d = std::max(d, std::abs(r->leak_flow_error_pct.value_or(INFINITY)));
     return d;
 }
 
 int Group::detected() const {
     int n = 0;
-    for (const auto* r : runs) n += r->detection_delay_s ? 1 : 0;
+    for (const auto* r : runs)
+        n += r->detection_delay_s ? 1 : 0;
     return n;
 }
 
 int Group::false_alarms() const {
     int n = 0;
-    for (const auto* r : runs) n += r->false_alarms;
+    for (const auto* r : runs)
+        n += r->false_alarms;
     return n;
 }
 
@@ -98,7 +104,8 @@ std::vector<Group> groups(const std::vector<sim::CaseResult>& results) {
         x.runs.push_back(&r.summary);
     }
     std::vector<Group> out;
-    for (auto& [k, v] : g) out.push_back(v);
+    for (auto& [k, v] : g)
+        out.push_back(v);
     return out;
 }
 

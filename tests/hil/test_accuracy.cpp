@@ -1,8 +1,8 @@
 // Issue 3 §3: the accuracy floors, on SimDaq and the simulated clock, several seeds each.
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "hil_support.hpp"
 #include "leakd/common/scenario.hpp"
@@ -20,12 +20,14 @@ TEST_P(Experiment1, DetectsIsolatesAndSizesTheLeakOfThePaper) {
     // before the leak (600 s), averaged over 40 s of MONITORING.
     double before = 0, after = 0;
     int n_before = 0, n_after = 0;
-    const sim::RunSummary s =
-        test::run(config, "config/scenarios/experiment1.yaml", GetParam(), [&](const core::Estimate& e) {
-            if (e.state != core::EngineState::monitoring) return;
-            if (e.t_s >= 160 && e.t_s < 199) before += e.friction, ++n_before;
-            if (e.t_s >= 560 && e.t_s < 599) after += e.friction, ++n_after;
-        });
+    const sim::RunSummary s = test::run(config, "config/scenarios/experiment1.yaml", GetParam(),
+                                        [&](const core::Estimate& e) {
+                                            if (e.state != core::EngineState::monitoring) return;
+                                            if (e.t_s >= 160 && e.t_s < 199)
+                                                before += e.friction, ++n_before;
+                                            if (e.t_s >= 560 && e.t_s < 599)
+                                                after += e.friction, ++n_after;
+                                        });
     ASSERT_TRUE(s.truth);
     EXPECT_EQ(s.false_alarms, 0) << "an alarm before the leak";
     ASSERT_TRUE(s.detection_delay_s) << "the leak was not detected";
@@ -57,16 +59,15 @@ TEST(FaultOnHOut, FaultNoAlarmThenMonitoringResumes) {
     const common::Config config = test::sim_config();
     bool saw_fault = false, resumed = false;
     double fault_end = 0;
-    const sim::RunSummary s = test::run(config, "config/scenarios/fault-h-out-open-loop.yaml", 1,
-                                        [&](const core::Estimate& e) {
-                                            if (e.state == core::EngineState::fault) {
-                                                saw_fault = true;
-                                                EXPECT_NE(e.status[3], core::ChannelStatus::ok);
-                                                fault_end = e.t_s;
-                                            }
-                                            if (saw_fault && e.state == core::EngineState::monitoring)
-                                                resumed = true;
-                                        });
+    const sim::RunSummary s = test::run(
+        config, "config/scenarios/fault-h-out-open-loop.yaml", 1, [&](const core::Estimate& e) {
+            if (e.state == core::EngineState::fault) {
+                saw_fault = true;
+                EXPECT_NE(e.status[3], core::ChannelStatus::ok);
+                fault_end = e.t_s;
+            }
+            if (saw_fault && e.state == core::EngineState::monitoring) resumed = true;
+        });
     EXPECT_TRUE(saw_fault);
     EXPECT_TRUE(resumed) << "monitoring did not resume after the fault ended at " << fault_end;
     EXPECT_TRUE(s.alarm_times_s.empty()) << "a leak alarm from a failed channel";
@@ -79,7 +80,8 @@ TEST(LeaksAlongThePipe, EachDetectedAndIsolatedWithin2_5m) {
     const auto results = test::sweep(config, "config/scenarios/experiment1.yaml", 2,
                                      {10.0, 20.0, 42.0, 64.5, 75.0}, "2%");
     for (const auto& r : results) {
-        SCOPED_TRACE("position " + std::to_string(r.c.position_m) + " seed " + std::to_string(r.c.seed));
+        SCOPED_TRACE("position " + std::to_string(r.c.position_m) + " seed " +
+                     std::to_string(r.c.seed));
         EXPECT_EQ(r.summary.false_alarms, 0);
         ASSERT_TRUE(r.summary.detection_delay_s);
         ASSERT_TRUE(r.summary.position_error_m);

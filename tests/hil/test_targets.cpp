@@ -1,16 +1,15 @@
 // Issue 4 §3 in reduced form (fewer seeds than the README's table): the targets of the improved
 // detector, on the nominal plant and on plants it was not tuned to. Release build only (`long`).
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "hil_support.hpp"
 
 using namespace leakd;
 
 namespace {
-
 
 class Targets : public testing::TestWithParam<const char*> {};
 
@@ -34,20 +33,20 @@ TEST_P(Targets, TwoAndOnePercentLeaksAlongThePipe) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Plants, Targets,
-    testing::Values("config/scenarios/experiment1.yaml",
-                    "config/scenarios/robustness/op-change-during-leak.yaml",
-                    "config/scenarios/robustness/meter-offset.yaml",
-                    "config/scenarios/robustness/noise-x0.5.yaml",
-                    "config/scenarios/robustness/roughness-0.01mm.yaml",
-                    "config/scenarios/robustness/roughness-0.1mm.yaml",
-                    "config/scenarios/robustness/pump-and-outlet.yaml"));
+INSTANTIATE_TEST_SUITE_P(Plants, Targets,
+                         testing::Values("config/scenarios/experiment1.yaml",
+                                         "config/scenarios/robustness/op-change-during-leak.yaml",
+                                         "config/scenarios/robustness/meter-offset.yaml",
+                                         "config/scenarios/robustness/noise-x0.5.yaml",
+                                         "config/scenarios/robustness/roughness-0.01mm.yaml",
+                                         "config/scenarios/robustness/roughness-0.1mm.yaml",
+                                         "config/scenarios/robustness/pump-and-outlet.yaml"));
 
 TEST(LeakFreeDay, NoAlarmInADayOfOperatingPointChanges) {
     const common::Config config = test::sim_config();
     const sim::RunSummary s = test::run(config, "config/scenarios/leak-free-day.yaml", 1);
-    EXPECT_TRUE(s.alarm_times_s.empty()) << "first false alarm at " << s.alarm_times_s.front() << " s";
+    EXPECT_TRUE(s.alarm_times_s.empty())
+        << "first false alarm at " << s.alarm_times_s.front() << " s";
     EXPECT_EQ(s.final_state, core::EngineState::monitoring);
     EXPECT_GT(s.samples, 700000);
 }
@@ -56,11 +55,13 @@ TEST(LeakFreeDay, NoAlarmWithThreeTimesTheNoise) {
     // The same detector configuration on a noisier plant: the adaptive threshold follows.
     const common::Config config = test::sim_config();
     plant::Scenario day = test::scenario(config, "config/scenarios/leak-free-day.yaml");
-    const plant::Scenario noisy = test::scenario(config, "config/scenarios/robustness/noise-x3.yaml");
+    const plant::Scenario noisy =
+        test::scenario(config, "config/scenarios/robustness/noise-x3.yaml");
     day.plant = noisy.plant;
     sim::RunOptions o;
     const sim::RunSummary s = sim::run_scenario(config, day, o);
-    EXPECT_TRUE(s.alarm_times_s.empty()) << "first false alarm at " << s.alarm_times_s.front() << " s";
+    EXPECT_TRUE(s.alarm_times_s.empty())
+        << "first false alarm at " << s.alarm_times_s.front() << " s";
 }
 
 }  // namespace

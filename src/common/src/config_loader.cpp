@@ -33,8 +33,7 @@ Config load(YamlMap root) {
                                     std::to_string(c.engine.pipe.length_m) + " m");
         }
     }
-    c.daq = load_daq_section(root.optional_map("daq"), c.valves, c.engine.sample_period_s,
-                             c.path);
+    c.daq = load_daq_section(root.optional_map("daq"), c.valves, c.engine.sample_period_s, c.path);
     c.daemon = load_daemon_section(root.optional_map("daemon"));
     c.recording = load_recording_section(root.optional_map("recording"));
     c.plant = load_plant_section(root.optional_map("plant"), c);
@@ -52,7 +51,9 @@ Config load(YamlMap root) {
 
 }  // namespace
 
-Config load_config(const std::string& path) { return load(YamlMap::load_file(path)); }
+Config load_config(const std::string& path) {
+    return load(YamlMap::load_file(path));
+}
 
 Config load_config(const std::string& path, const std::vector<std::string>& overrides) {
     return load(YamlMap::load_file(path, overrides));

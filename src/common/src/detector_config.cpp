@@ -37,18 +37,19 @@ void load_detector_section(YamlMap d, core::EngineConfig& e) {
     corr.finish();
 
     YamlMap iso = d.map("isolation");
-    e.isolation_method = iso.choice<core::IsolationMethod>(
-        "method", core::IsolationMethod::exact,
-        {{"exact", core::IsolationMethod::exact},
-         {"linearised", core::IsolationMethod::linearised},
-         {"sign_free", core::IsolationMethod::sign_free},
-         {"steady_state", core::IsolationMethod::steady_state}});
+    e.isolation_method =
+        iso.choice<core::IsolationMethod>("method", core::IsolationMethod::exact,
+                                          {{"exact", core::IsolationMethod::exact},
+                                           {"linearised", core::IsolationMethod::linearised},
+                                           {"sign_free", core::IsolationMethod::sign_free},
+                                           {"steady_state", core::IsolationMethod::steady_state}});
     e.isolation_mu = iso.number("mu", Range::open_unit());
     e.isolation_shifts = static_cast<int>(iso.integer("shifts", 0, 0, 100000));
     e.isolation_settle_s = iso.number("settle_s", Range::non_negative());
     e.isolation_window = static_cast<int>(iso.integer("window_samples", 1, max_samples));
     if (auto st = iso.optional_map("steady")) {
-        e.steady_max_head_rate_ms = st->number("max_head_rate_ms", e.steady_max_head_rate_ms, Range::positive());
+        e.steady_max_head_rate_ms =
+            st->number("max_head_rate_ms", e.steady_max_head_rate_ms, Range::positive());
         e.steady_holdoff_s = st->number("holdoff_s", e.steady_holdoff_s, Range::non_negative());
         e.steady_batch_s = st->number("batch_s", e.steady_batch_s, Range::positive());
         st->finish();
@@ -77,12 +78,14 @@ void load_detector_section(YamlMap d, core::EngineConfig& e) {
     // Optional: without these sections the engine is the paper's scheme.
     if (auto l = d.optional_map("learning")) {
         e.learning = l->boolean("enabled");
-        e.learning_time_constant_s = l->number("time_constant_s", e.learning_time_constant_s, Range::positive());
+        e.learning_time_constant_s =
+            l->number("time_constant_s", e.learning_time_constant_s, Range::positive());
         e.learning_delay_s = l->number("delay_s", e.learning_delay_s, Range::non_negative());
         e.learning_min_s = l->number("min_s", e.learning_min_s, Range::non_negative());
         e.learning_shape_time_constant_s =
             l->number("shape_time_constant_s", e.learning_shape_time_constant_s, Range::positive());
-        e.learning_correlation_s = l->number("correlation_s", e.learning_correlation_s, Range::positive());
+        e.learning_correlation_s =
+            l->number("correlation_s", e.learning_correlation_s, Range::positive());
         e.learn_flow_offset = l->boolean("flow_offset", e.learn_flow_offset);
         e.adaptive_threshold = l->boolean("adaptive_threshold", e.adaptive_threshold);
         e.threshold_floor = l->number("threshold_floor", e.threshold_floor, Range::negative());
@@ -97,7 +100,8 @@ void load_detector_section(YamlMap d, core::EngineConfig& e) {
         e.friction_law_exponent = fl->number("exponent", e.friction_law_exponent, Range{0.0, 1.0});
         fl->finish();
     }
-    if ((e.adaptive_threshold || e.friction_law != core::FrictionLaw::Kind::constant) && !e.learning) {
+    if ((e.adaptive_threshold || e.friction_law != core::FrictionLaw::Kind::constant) &&
+        !e.learning) {
         d.fail("learning", "the adaptive threshold and a friction law need learning.enabled: true");
     }
 

@@ -29,13 +29,13 @@ void load_pipe_section(YamlMap pipe, core::EngineConfig& engine) {
                 pair.fail("real_m", "positions must increase: " + std::to_string(pp.real_m) +
                                         " m follows " + std::to_string(prev.real_m) + " m");
             if (!(pp.equivalent_m > prev.equivalent_m))
-                pair.fail("equivalent_m", "positions must increase: " +
-                                              std::to_string(pp.equivalent_m) + " m follows " +
-                                              std::to_string(prev.equivalent_m) + " m");
+                pair.fail("equivalent_m",
+                          "positions must increase: " + std::to_string(pp.equivalent_m) +
+                              " m follows " + std::to_string(prev.equivalent_m) + " m");
         }
         if (pp.equivalent_m > p.length_m)
-            pair.fail("equivalent_m", "beyond the pipe's equivalent length " +
-                                          std::to_string(p.length_m) + " m");
+            pair.fail("equivalent_m",
+                      "beyond the pipe's equivalent length " + std::to_string(p.length_m) + " m");
         pair.finish();
         engine.position_map.push_back(pp);
     }

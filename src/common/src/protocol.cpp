@@ -167,8 +167,8 @@ std::variant<Request, RequestError> parse_request(std::string_view line) {
             return true;
         });
     } catch (const TooDeep&) {
-        return RequestError{nullptr, "nested deeper than " + std::to_string(max_request_depth) +
-                                         " levels"};
+        return RequestError{nullptr,
+                            "nested deeper than " + std::to_string(max_request_depth) + " levels"};
     } catch (const json::parse_error& e) {
         return RequestError{nullptr, "not JSON: syntax error at byte " + std::to_string(e.byte)};
     } catch (const json::out_of_range&) {

@@ -35,7 +35,8 @@ void put(std::string& out, std::uint64_t v) {
 
 RecordingFormat::RecordingFormat(std::vector<std::string> valves) : valves_(std::move(valves)) {
     header_ = "t_s,q_in_m3s,q_out_m3s,h_in_m,h_out_m";
-    for (const char* ch : {"q_in", "q_out", "h_in", "h_out"}) header_ += std::string(",") + ch + "_ma";
+    for (const char* ch : {"q_in", "q_out", "h_in", "h_out"})
+        header_ += std::string(",") + ch + "_ma";
     for (const char* ch : {"q_in", "q_out", "h_in", "h_out"})
         header_ += std::string(",") + ch + "_status";
     header_ +=
@@ -43,7 +44,8 @@ RecordingFormat::RecordingFormat(std::vector<std::string> valves) : valves_(std:
         "r_in_m3s,r_out_m3s,phi,threshold,friction,friction_in,friction_out,friction_frozen,"
         "state,k,position_m,position_mean_m,position_std_m,position_real_m,leak_flow_m3s,"
         "leak_flow_balance_m3s";
-    for (const auto& v : valves_) header_ += ",valve_" + v + "_percent";
+    for (const auto& v : valves_)
+        header_ += ",valve_" + v + "_percent";
     header_ += '\n';
 }
 
@@ -59,8 +61,10 @@ void RecordingFormat::append_row(const core::Sample& s, std::span<const double> 
     put(out, s.q_out_m3s, 17);
     put(out, s.h_in_m, 17);
     put(out, s.h_out_m, 17);
-    for (std::size_t i = 0; i < core::channel_count; ++i) put(out, i < ma.size() ? ma[i] : NAN, 9);
-    for (std::size_t i = 0; i < core::channel_count; ++i) put(out, core::status_name(e.status[i]));
+    for (std::size_t i = 0; i < core::channel_count; ++i)
+        put(out, i < ma.size() ? ma[i] : NAN, 9);
+    for (std::size_t i = 0; i < core::channel_count; ++i)
+        put(out, core::status_name(e.status[i]));
     for (double v : {e.q_in_m3s, e.q_out_m3s, e.h_in_m, e.h_out_m, e.q_in_hat_m3s, e.q_out_hat_m3s,
                      e.r_in_m3s, e.r_out_m3s, e.phi, e.threshold, e.friction, e.friction_in,
                      e.friction_out, e.friction_frozen})

@@ -39,9 +39,9 @@ YamlMap from_root(const YAML::Node& root, const std::string& name) {
     auto src = std::make_shared<const YamlSource>(YamlSource{name});
     if (!root.IsMap()) {
         throw ConfigError(at(src, root.Mark()), "",
-                          root.IsNull() ? "the document is empty; a mapping of sections is expected"
-                                        : "the document must be a mapping of sections, not " +
-                                              shown(root));
+                          root.IsNull()
+                              ? "the document is empty; a mapping of sections is expected"
+                              : "the document must be a mapping of sections, not " + shown(root));
     }
     return YamlMap(root, "", src);
 }
@@ -65,7 +65,9 @@ std::string Range::describe() const {
     return "a finite number";
 }
 
-YamlMap YamlMap::load_file(const std::string& path) { return load_file(path, {}); }
+YamlMap YamlMap::load_file(const std::string& path) {
+    return load_file(path, {});
+}
 
 YamlMap YamlMap::load_file(const std::string& path, const std::vector<std::string>& overrides) {
     std::ifstream in(path);
@@ -162,7 +164,9 @@ SourceLocation YamlMap::location_of(const std::string& key) const {
     return location();
 }
 
-SourceLocation YamlMap::location() const { return at(source_, node_.Mark()); }
+SourceLocation YamlMap::location() const {
+    return at(source_, node_.Mark());
+}
 
 void YamlMap::fail(const std::string& key, const std::string& message) const {
     throw ConfigError(location_of(key), full(key), message);
@@ -231,7 +235,8 @@ bool YamlMap::boolean(const std::string& key) {
     used_.insert(key);
     const YAML::Node n = child(key);
     if (!n.IsDefined()) fail_here("the key '" + key + "' is missing (" + full(key) + ")");
-    if (n.IsScalar() && (n.Scalar() == "true" || n.Scalar() == "false")) return n.Scalar() == "true";
+    if (n.IsScalar() && (n.Scalar() == "true" || n.Scalar() == "false"))
+        return n.Scalar() == "true";
     fail(key, "expected true or false, got " + shown(n));
 }
 
@@ -281,7 +286,9 @@ std::vector<YamlMap> YamlMap::list(const std::string& key, bool required) {
     std::size_t i = 0;
     for (const auto& item : n) {
         const std::string p = full(key) + "[" + std::to_string(i++) + "]";
-        if (!item.IsMap()) throw ConfigError(at(source_, item.Mark()), p, "expected a mapping, got " + shown(item));
+        if (!item.IsMap())
+            throw ConfigError(at(source_, item.Mark()), p,
+                              "expected a mapping, got " + shown(item));
         out.emplace_back(item, p, source_);
     }
     return out;
@@ -296,7 +303,9 @@ std::vector<double> YamlMap::numbers(const std::string& key, Range range) {
     std::size_t i = 0;
     for (const auto& item : n) {
         const std::string p = key + "[" + std::to_string(i++) + "]";
-        if (!item.IsScalar()) throw ConfigError(at(source_, item.Mark()), full(p), "expected a number, got " + shown(item));
+        if (!item.IsScalar())
+            throw ConfigError(at(source_, item.Mark()), full(p),
+                              "expected a number, got " + shown(item));
         out.push_back(parse_number(key, item, range));
     }
     return out;
@@ -304,20 +313,25 @@ std::vector<double> YamlMap::numbers(const std::string& key, Range range) {
 
 std::vector<std::string> YamlMap::keys() const {
     std::vector<std::string> out;
-    for (const auto& kv : node_) out.push_back(kv.first.Scalar());
+    for (const auto& kv : node_)
+        out.push_back(kv.first.Scalar());
     return out;
 }
 
-void YamlMap::ignore(const std::string& key) { used_.insert(key); }
+void YamlMap::ignore(const std::string& key) {
+    used_.insert(key);
+}
 
 void YamlMap::finish() {
     for (const auto& kv : node_) {
         const std::string& k = kv.first.Scalar();
         if (!used_.contains(k)) {
             std::string known;
-            for (const auto& u : used_) known += (known.empty() ? "" : ", ") + u;
-            throw ConfigError(at(source_, kv.first.Mark()), full(k),
-                              "unknown key" + (known.empty() ? std::string() : " (known here: " + known + ")"));
+            for (const auto& u : used_)
+                known += (known.empty() ? "" : ", ") + u;
+            throw ConfigError(
+                at(source_, kv.first.Mark()), full(k),
+                "unknown key" + (known.empty() ? std::string() : " (known here: " + known + ")"));
         }
     }
 }

@@ -20,16 +20,18 @@ Engine::Engine(const EngineConfig& config)
       magnitude_(static_cast<std::size_t>(config.magnitude_window)),
       balance_(static_cast<std::size_t>(config.magnitude_window)),
       positions_(static_cast<std::size_t>(config.isolation_window)),
-      learner_({config.learning_time_constant_s, config.learning_delay_s, config.sample_period_s,
-                config.learning_min_s, config.friction_law, pipe_.diameter_m,
-                pipe_.diameter_m / (pipe_.area_m2 * pipe_.kinematic_viscosity_m2s),
-                config.friction_law_exponent, config.learning_shape_time_constant_s,
-                1.0 / (2.0 * config.pipe.gravity_ms2 * pipe_.diameter_m * pipe_.area_m2 * pipe_.area_m2),
-                config.pipe.length_m, config.steady_max_head_rate_ms, config.steady_holdoff_s}),
-      steady_({config.pipe.length_m,
-               1.0 / (2.0 * config.pipe.gravity_ms2 * pipe_.diameter_m * pipe_.area_m2 * pipe_.area_m2),
-               config.sample_period_s, config.steady_max_head_rate_ms, config.steady_holdoff_s,
-               config.steady_batch_s}),
+      learner_(
+          {config.learning_time_constant_s, config.learning_delay_s, config.sample_period_s,
+           config.learning_min_s, config.friction_law, pipe_.diameter_m,
+           pipe_.diameter_m / (pipe_.area_m2 * pipe_.kinematic_viscosity_m2s),
+           config.friction_law_exponent, config.learning_shape_time_constant_s,
+           1.0 / (2.0 * config.pipe.gravity_ms2 * pipe_.diameter_m * pipe_.area_m2 * pipe_.area_m2),
+           config.pipe.length_m, config.steady_max_head_rate_ms, config.steady_holdoff_s}),
+      steady_(
+          {config.pipe.length_m,
+           1.0 / (2.0 * config.pipe.gravity_ms2 * pipe_.diameter_m * pipe_.area_m2 * pipe_.area_m2),
+           config.sample_period_s, config.steady_max_head_rate_ms, config.steady_holdoff_s,
+           config.steady_batch_s}),
       threshold_(config.threshold),
       startup_samples_(samples_for(config.startup_s, config.sample_period_s)),
       recovery_samples_(samples_for(config.fault_recovery_s, config.sample_period_s)),
@@ -60,8 +62,9 @@ void Engine::restart_after_fault(const Sample& s) {
     filters_[2].reset(s.h_in_m);
     filters_[3].reset(s.h_out_m);
     // The observer restarts from the steady state of this sample (§3), with the friction in use.
-    observer_.initialise_steady(s.h_in_m, s.h_out_m,
-                                frozen_ && use_law_ ? law_ : FrictionLaw::constant_f(friction_in_use()));
+    observer_.initialise_steady(
+        s.h_in_m, s.h_out_m,
+        frozen_ && use_law_ ? law_ : FrictionLaw::constant_f(friction_in_use()));
 }
 
 Estimate Engine::step(const Sample& s) {
@@ -131,9 +134,10 @@ Estimate Engine::step(const Sample& s) {
         // The meters' learnt differential offset looks like a leak to (14): remove it, split
         // evenly, before correlating.
         const double offset = flow_offset();
-        const double phi = detector_.update(r_in - 0.5 * offset, r_out + 0.5 * offset);  // (15)–(16)
-        locator_.update(r_in, r_out, q_in_hat, q_out_hat);  // (19)
-        magnitude_.push(r_in - r_out - offset);             // (20)
+        const double phi =
+            detector_.update(r_in - 0.5 * offset, r_out + 0.5 * offset);  // (15)–(16)
+        locator_.update(r_in - 0.5 * offset, r_out + 0.5 * offset, q_in_hat, q_out_hat);  // (19)
+        magnitude_.push(r_in - r_out - offset);                                           // (20)
         balance_.push(q_in - q_out - offset);
         if (state_ == EngineState::monitoring && config_.learning)
             learner_.add({q_in, q_out, h_in, h_out, friction_.value(), phi});
@@ -240,10 +244,10 @@ void Engine::raise_alarm(double t_s) {
     } else {
         friction_frozen_ = freezer_.freeze();
         if (!std::isfinite(friction_frozen_)) friction_frozen_ = friction_.value();
-        law_ = FrictionLaw::anchored(config_.friction_law, friction_frozen_, observer_.q_in(),
-                                     pipe_.diameter_m,
-                                     pipe_.diameter_m / (pipe_.area_m2 * pipe_.kinematic_viscosity_m2s),
-                                     config_.friction_law_exponent);
+        law_ = FrictionLaw::anchored(
+            config_.friction_law, friction_frozen_, observer_.q_in(), pipe_.diameter_m,
+            pipe_.diameter_m / (pipe_.area_m2 * pipe_.kinematic_viscosity_m2s),
+            config_.friction_law_exponent);
     }
     frozen_ = true;
     use_law_ = config_.friction_law != FrictionLaw::Kind::constant;
@@ -253,10 +257,12 @@ void Engine::raise_alarm(double t_s) {
         double rel = 0.0;
         if (learnt) {
             const double span = std::min(learnt_.seconds, 2.0 * config_.learning_time_constant_s);
-            const double n_eff = std::max(1.0, span / std::max(config_.learning_correlation_s, 1e-9));
+            const double n_eff =
+                std::max(1.0, span / std::max(config_.learning_correlation_s, 1e-9));
             rel = learnt_.law_relative_std / std::sqrt(n_eff);
         }
-        steady_.start(use_law_ ? law_ : FrictionLaw::constant_f(friction_frozen_), flow_offset(), rel);
+        steady_.start(use_law_ ? law_ : FrictionLaw::constant_f(friction_frozen_), flow_offset(),
+                      rel);
     }
     state_ = EngineState::leak;
     isolate_from_ = k_ + settle_samples_;

@@ -51,7 +51,8 @@ DerivedPipe validate(const EngineConfig& c) {
     in_half_open_unit(c.filter_alpha, "detector.filter_alpha");
     in_open_unit(c.correlation_lambda, "detector.correlation.lambda");
     count_at_least(c.correlation_shifts, 0, "detector.correlation.shifts");
-    if (!(c.threshold < 0.0)) fail("detector.correlation.threshold", c.threshold, "it must be negative");
+    if (!(c.threshold < 0.0))
+        fail("detector.correlation.threshold", c.threshold, "it must be negative");
     in_open_unit(c.isolation_mu, "detector.isolation.mu");
     count_at_least(c.isolation_shifts, 0, "detector.isolation.shifts");
     non_negative(c.isolation_settle_s, "detector.isolation.settle_s");
@@ -79,8 +80,7 @@ DerivedPipe validate(const EngineConfig& c) {
             std::ostringstream msg;
             msg << "min = " << p.min << " must be below max = " << p.max;
             throw ParameterError(
-                "detector.checks." + std::string(channel_name(static_cast<Channel>(i))),
-                msg.str());
+                "detector.checks." + std::string(channel_name(static_cast<Channel>(i))), msg.str());
         }
         non_negative(p.max_step, "detector.checks.*.max_step");
         count_at_least(p.stuck_samples, 0, "detector.checks.*.stuck_samples");

@@ -21,9 +21,8 @@ FrictionLaw LeakFreeLearner::shape() const {
     // Re^−n), fixed once chosen, so that normalised samples of any operating point agree.
     if (p_.law == FrictionLaw::Kind::constant || recent_flow_.count() == 0)
         return FrictionLaw::constant_f(1.0);
-    FrictionLaw law =
-        FrictionLaw::anchored(p_.law, recent_friction_.mean(), recent_flow_.mean(), p_.diameter_m,
-                              p_.reynolds_per_flow, p_.exponent);
+    FrictionLaw law = FrictionLaw::anchored(p_.law, recent_friction_.mean(), recent_flow_.mean(),
+                                            p_.diameter_m, p_.reynolds_per_flow, p_.exponent);
     law.scale = 1.0;
     if (law.kind == FrictionLaw::Kind::power) law.c = 1.0;
     return law;
@@ -80,10 +79,13 @@ void LeakFreeLearner::add(const LearnerInput& in) {
         shape_chosen_ = true;
     }
     const double sh = shape_(q);
-    if (sh > 0.0) level_.add(f / sh, std::max(weight_, 1.0 / static_cast<double>(level_.count() + 1)));
+    if (sh > 0.0)
+        level_.add(f / sh, std::max(weight_, 1.0 / static_cast<double>(level_.count() + 1)));
 }
 
-void LeakFreeLearner::flush_delay() { head_ = filled_ = 0; }
+void LeakFreeLearner::flush_delay() {
+    head_ = filled_ = 0;
+}
 
 void LeakFreeLearner::clear() {
     flush_delay();

@@ -19,8 +19,8 @@ MocObserver::MocObserver(const DerivedPipe& pipe)
 double MocObserver::steady_flow(double h_in, double h_out, const FrictionLaw& law) const {
     // Darcy–Weisbach over the whole length: Hin − Hout = f·Z·Q|Q| / (2·g·D·A²).
     const double dh = h_in - h_out;
-    const double k = 2.0 * pipe_.gravity_ms2 * pipe_.diameter_m * pipe_.area_m2 * pipe_.area_m2 /
-                     pipe_.length_m;
+    const double k =
+        2.0 * pipe_.gravity_ms2 * pipe_.diameter_m * pipe_.area_m2 * pipe_.area_m2 / pipe_.length_m;
     const double sign = dh < 0.0 ? -1.0 : 1.0;
     double f = law(0.0);
     if (law.kind == FrictionLaw::Kind::constant) return sign * std::sqrt(k * std::abs(dh) / f);
@@ -80,8 +80,9 @@ void MocObserver::advance(double h_in, double h_out, const FrictionAt& friction_
     // Interior nodes: both characteristics (§2).
     for (int d = 1; d < n_; ++d) {
         const double loss_next = loss(d + 1);
-        h_next_[d] = (q_[d - 1] - q_[d + 1] + ca * (h_[d - 1] + h_[d + 1]) - (loss_prev - loss_next)) /
-                     (2.0 * ca);
+        h_next_[d] =
+            (q_[d - 1] - q_[d + 1] + ca * (h_[d - 1] + h_[d + 1]) - (loss_prev - loss_next)) /
+            (2.0 * ca);
         q_next_[d] =
             (q_[d - 1] + q_[d + 1] + ca * (h_[d - 1] - h_[d + 1]) - (loss_prev + loss_next)) / 2.0;
         loss_prev = loss_here;

@@ -6,9 +6,9 @@
 namespace leakd::core {
 
 std::string_view status_name(ChannelStatus s) {
-    constexpr std::array<std::string_view, 9> names{
-        "ok", "saturated", "open_loop", "short", "daq_error", "stuck", "spike", "out_of_range",
-        "not_finite"};
+    constexpr std::array<std::string_view, 9> names{"ok",    "saturated",    "open_loop",
+                                                    "short", "daq_error",    "stuck",
+                                                    "spike", "out_of_range", "not_finite"};
     const auto i = static_cast<std::size_t>(s);
     return i < names.size() ? names[i] : "unknown";
 }

@@ -74,11 +74,10 @@ DerivedPipe derive_pipe(const PipeParameters& pipe, int reaches, double sample_p
     if (mismatch > period_tolerance) {
         std::ostringstream msg;
         msg.precision(6);
-        msg << sample_period_s << " s differs from Z/(N*b) = "
-            << d.model_dt_s << " s (Z = " << pipe.length_m << " m, N = " << reaches
-            << ", b = " << d.wave_speed_ms << " m/s) by " << mismatch * 100.0
-            << " %, more than the " << period_tolerance * 100.0 << " % allowed (Courant "
-            << d.courant << ");";
+        msg << sample_period_s << " s differs from Z/(N*b) = " << d.model_dt_s
+            << " s (Z = " << pipe.length_m << " m, N = " << reaches << ", b = " << d.wave_speed_ms
+            << " m/s) by " << mismatch * 100.0 << " %, more than the " << period_tolerance * 100.0
+            << " % allowed (Courant " << d.courant << ");";
         const long fit = std::lround(pipe.length_m / (d.wave_speed_ms * sample_period_s));
         const double fit_dt =
             fit >= 1 ? pipe.length_m / (static_cast<double>(fit) * d.wave_speed_ms) : 0.0;

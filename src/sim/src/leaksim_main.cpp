@@ -2,8 +2,6 @@
 // replay a recording, sweep many leaks, tune the threshold, run the plant alone.
 // Exit codes: 0 the run completed (whatever it found); 2 bad arguments or input.
 
-#include <unistd.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +9,7 @@
 #include <iostream>
 #include <limits>
 #include <string>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 
@@ -32,8 +31,9 @@ std::vector<std::string> g_overrides;
 
 /// A progress line on stderr, only when it is a terminal.
 class Progress {
-public:
-    explicit Progress(std::string what) : what_(std::move(what)), tty_(isatty(STDERR_FILENO) == 1) {}
+  public:
+    explicit Progress(std::string what)
+        : what_(std::move(what)), tty_(isatty(STDERR_FILENO) == 1) {}
     void show(double fraction, const std::string& extra = {}) {
         if (!tty_) return;
         const double elapsed =
@@ -48,17 +48,20 @@ public:
         if (shown_) std::fprintf(stderr, "\r%*s\r", 79, "");
     }
 
-private:
+  private:
     std::string what_;
     bool tty_;
     bool shown_ = false;
     std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
-void print_last_line(const nlohmann::json& j) { std::cout << j.dump() << std::endl; }
+void print_last_line(const nlohmann::json& j) {
+    std::cout << j.dump() << std::endl;
+}
 
 int cmd_run(const std::string& config_path, const std::string& scenario_path,
-            std::optional<std::uint64_t> seed, const std::string& record, const std::string& events) {
+            std::optional<std::uint64_t> seed, const std::string& record,
+            const std::string& events) {
     const common::Config config = common::load_config(config_path, g_overrides);
     plant::Scenario scenario = common::load_scenario(scenario_path, config);
     if (seed) scenario.seed = *seed;
@@ -197,22 +200,29 @@ int main(int argc, char** argv) {
 
     auto* run = app.add_subcommand("run", "run a scenario against the simulated plant");
     run->add_option("--config", config, "configuration YAML")->required()->check(CLI::ExistingFile);
-    run->add_option("--set", g_overrides, "override a configuration value: dotted.key=value (repeatable)");
+    run->add_option("--set", g_overrides,
+                    "override a configuration value: dotted.key=value (repeatable)");
     run->add_option("--scenario", scenario, "scenario YAML")->required()->check(CLI::ExistingFile);
     auto* seed_opt = run->add_option("--seed", seed, "seed (overrides the scenario's)");
     run->add_option("--record", record, "write every cycle to this CSV");
     run->add_option("--events", events, "write the events to this NDJSON file");
 
     auto* replay = app.add_subcommand("replay", "run the detector on a recording");
-    replay->add_option("--config", config, "configuration YAML")->required()->check(CLI::ExistingFile);
-    replay->add_option("--set", g_overrides, "override a configuration value: dotted.key=value (repeatable)");
+    replay->add_option("--config", config, "configuration YAML")
+        ->required()
+        ->check(CLI::ExistingFile);
+    replay->add_option("--set", g_overrides,
+                       "override a configuration value: dotted.key=value (repeatable)");
     replay->add_option("--input", input, "recording CSV")->required()->check(CLI::ExistingFile);
     replay->add_option("--record", record, "write every cycle to this CSV");
     replay->add_option("--events", events, "write the events to this NDJSON file");
 
     auto* sweep = app.add_subcommand("sweep", "many leaks, several seeds, in parallel");
-    sweep->add_option("--config", config, "configuration YAML")->required()->check(CLI::ExistingFile);
-    sweep->add_option("--set", g_overrides, "override a configuration value: dotted.key=value (repeatable)");
+    sweep->add_option("--config", config, "configuration YAML")
+        ->required()
+        ->check(CLI::ExistingFile);
+    sweep->add_option("--set", g_overrides,
+                      "override a configuration value: dotted.key=value (repeatable)");
     sweep->add_option("--scenario", scenario, "scenario YAML with one leak (the template)")
         ->required()
         ->check(CLI::ExistingFile);
@@ -223,21 +233,32 @@ int main(int argc, char** argv) {
     sweep->add_option("--markdown", markdown, "also write the table as Markdown to this file");
 
     auto* tune = app.add_subcommand("tune", "recommend the threshold a from leak-free data");
-    tune->add_option("--config", config, "configuration YAML")->required()->check(CLI::ExistingFile);
-    tune->add_option("--set", g_overrides, "override a configuration value: dotted.key=value (repeatable)");
-    auto* tune_scn = tune->add_option("--scenario", scenario, "leak-free scenario YAML")->check(CLI::ExistingFile);
-    auto* tune_in = tune->add_option("--input", input, "leak-free recording CSV")->check(CLI::ExistingFile);
+    tune->add_option("--config", config, "configuration YAML")
+        ->required()
+        ->check(CLI::ExistingFile);
+    tune->add_option("--set", g_overrides,
+                     "override a configuration value: dotted.key=value (repeatable)");
+    auto* tune_scn = tune->add_option("--scenario", scenario, "leak-free scenario YAML")
+                         ->check(CLI::ExistingFile);
+    auto* tune_in =
+        tune->add_option("--input", input, "leak-free recording CSV")->check(CLI::ExistingFile);
     tune_scn->excludes(tune_in);
     tune->add_option("--sigmas", sigmas, "|a| ≥ this many std of Phi")->check(CLI::PositiveNumber);
     tune->add_option("--margin", margin, "|a| ≥ this times the deepest dip of Phi")
         ->check(CLI::PositiveNumber);
 
     auto* plantcmd = app.add_subcommand("plant", "run the simulated plant alone, record its truth");
-    plantcmd->add_option("--config", config, "configuration YAML")->required()->check(CLI::ExistingFile);
-    plantcmd->add_option("--set", g_overrides, "override a configuration value: dotted.key=value (repeatable)");
-    plantcmd->add_option("--scenario", scenario, "scenario YAML")->required()->check(CLI::ExistingFile);
+    plantcmd->add_option("--config", config, "configuration YAML")
+        ->required()
+        ->check(CLI::ExistingFile);
+    plantcmd->add_option("--set", g_overrides,
+                         "override a configuration value: dotted.key=value (repeatable)");
+    plantcmd->add_option("--scenario", scenario, "scenario YAML")
+        ->required()
+        ->check(CLI::ExistingFile);
     plantcmd->add_option("--record", record, "CSV to write")->required();
-    plantcmd->add_option("--sample-s", sample_s, "record every S seconds (default: every plant step)")
+    plantcmd
+        ->add_option("--sample-s", sample_s, "record every S seconds (default: every plant step)")
         ->check(CLI::PositiveNumber);
 
     try {

@@ -8,13 +8,16 @@ OfflineLoop::OfflineLoop(const common::Config& config, hal::Daq& daq)
       engine_(config.engine),
       conversion_(config.daq),
       outputs_(config.daq) {
-    for (std::size_t i = 0; i < outputs_.count(); ++i) percent_[i] = outputs_.safe_percent(i);
+    for (std::size_t i = 0; i < outputs_.count(); ++i)
+        percent_[i] = outputs_.safe_percent(i);
     outputs_.fill(out_, percent_);
     daq_.configure();
     daq_.activate(outputs_.safe());
 }
 
-OfflineLoop::~OfflineLoop() { daq_.deactivate(outputs_.safe()); }
+OfflineLoop::~OfflineLoop() {
+    daq_.deactivate(outputs_.safe());
+}
 
 OfflineLoop::Result OfflineLoop::cycle() {
     if (daq_.exhausted()) return Result::exhausted;

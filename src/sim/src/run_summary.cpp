@@ -70,7 +70,8 @@ void score(RunSummary& s, const std::optional<LeakTruthSummary>& truth) {
     if (!truth || !s.detection_delay_s) return;
     if (s.position_m) s.position_error_m = *s.position_m - truth->position_m;
     if (s.leak_flow_m3s && truth->leak_flow_m3s > 0.0)
-        s.leak_flow_error_pct = 100.0 * (*s.leak_flow_m3s - truth->leak_flow_m3s) / truth->leak_flow_m3s;
+        s.leak_flow_error_pct =
+            100.0 * (*s.leak_flow_m3s - truth->leak_flow_m3s) / truth->leak_flow_m3s;
 }
 
 nlohmann::json to_json(const RunSummary& s) {

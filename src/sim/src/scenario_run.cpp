@@ -16,7 +16,8 @@ namespace {
 
 std::vector<std::string> driven_valves(const common::Config& config) {
     std::vector<std::string> names;
-    for (const auto& o : config.daq.outputs) names.push_back(o.valve);
+    for (const auto& o : config.daq.outputs)
+        names.push_back(o.valve);
     return names;
 }
 
@@ -64,7 +65,8 @@ RunSummary run_scenario(const common::Config& config, const plant::Scenario& sce
     const long progress_every = std::max(1L, std::lround(60.0 / dt));
     std::size_t next_command = 0;
     std::vector<double> percent(config.daq.outputs.size(), 0.0);
-    for (std::size_t i = 0; i < percent.size(); ++i) percent[i] = config.daq.outputs[i].safe_open_percent;
+    for (std::size_t i = 0; i < percent.size(); ++i)
+        percent[i] = config.daq.outputs[i].safe_open_percent;
 
     for (long k = 0; k < cycles; ++k) {
         (void)loop.cycle();

@@ -62,7 +62,8 @@ nlohmann::json num(double v) {
 double mean(const std::vector<double>& v) {
     if (v.empty()) return NAN;
     double s = 0;
-    for (double x : v) s += x;
+    for (double x : v)
+        s += x;
     return s / static_cast<double>(v.size());
 }
 
@@ -70,7 +71,8 @@ double stddev(const std::vector<double>& v) {
     if (v.size() < 2) return v.empty() ? NAN : 0.0;
     const double m = mean(v);
     double s = 0;
-    for (double x : v) s += (x - m) * (x - m);
+    for (double x : v)
+        s += (x - m) * (x - m);
     return std::sqrt(s / static_cast<double>(v.size() - 1));
 }
 
@@ -96,7 +98,8 @@ std::vector<LeakSize> parse_leak_sizes(const std::string& list) {
         } else {
             s.value = to_number(item, "leak size");
         }
-        if (!(s.value > 0.0)) throw std::invalid_argument("leak size '" + item + "' must be positive");
+        if (!(s.value > 0.0))
+            throw std::invalid_argument("leak size '" + item + "' must be positive");
         out.push_back(s);
     }
     return out;
@@ -188,8 +191,10 @@ std::vector<CaseResult> run_sweep(const common::Config& config, const plant::Sce
     };
     const int jobs = std::max(1, std::min<int>(options.jobs, static_cast<int>(cases.size())));
     std::vector<std::thread> threads;
-    for (int j = 0; j < jobs; ++j) threads.emplace_back(worker);
-    for (auto& t : threads) t.join();
+    for (int j = 0; j < jobs; ++j)
+        threads.emplace_back(worker);
+    for (auto& t : threads)
+        t.join();
     if (failure) std::rethrow_exception(failure);
     return results;
 }
@@ -253,23 +258,26 @@ nlohmann::json aggregate(const std::vector<CaseResult>& results) {
         for (const auto& [key, g] : groups) {
             if (key.first != leak) continue;
             std::vector<double> abs_mag;
-            for (double m : g.mag) abs_mag.push_back(std::abs(m));
-            rows.push_back({{"leak", g.leak},
-                            {"position_m", g.position},
-                            {"cases", g.cases},
-                            {"detected", g.detected},
-                            {"detection_rate", g.cases ? static_cast<double>(g.detected) / g.cases : 0.0},
-                            {"isolated", g.isolated},
-                            {"false_alarms", g.false_alarms},
-                            {"delay_p50_s", num(percentile(g.delay, 50))},
-                            {"delay_p95_s", num(percentile(g.delay, 95))},
-                            {"delay_max_s", num(g.delay.empty() ? NAN : *std::max_element(g.delay.begin(), g.delay.end()))},
-                            {"position_error_mean_m", num(mean(g.err))},
-                            {"position_error_std_m", num(stddev(g.err))},
-                            {"position_abs_error_mean_m", num(mean(g.abs_err))},
-                            {"position_window_std_mean_m", num(mean(g.std_))},
-                            {"magnitude_error_mean_pct", num(mean(g.mag))},
-                            {"magnitude_abs_error_mean_pct", num(mean(abs_mag))}});
+            for (double m : g.mag)
+                abs_mag.push_back(std::abs(m));
+            rows.push_back(
+                {{"leak", g.leak},
+                 {"position_m", g.position},
+                 {"cases", g.cases},
+                 {"detected", g.detected},
+                 {"detection_rate", g.cases ? static_cast<double>(g.detected) / g.cases : 0.0},
+                 {"isolated", g.isolated},
+                 {"false_alarms", g.false_alarms},
+                 {"delay_p50_s", num(percentile(g.delay, 50))},
+                 {"delay_p95_s", num(percentile(g.delay, 95))},
+                 {"delay_max_s",
+                  num(g.delay.empty() ? NAN : *std::max_element(g.delay.begin(), g.delay.end()))},
+                 {"position_error_mean_m", num(mean(g.err))},
+                 {"position_error_std_m", num(stddev(g.err))},
+                 {"position_abs_error_mean_m", num(mean(g.abs_err))},
+                 {"position_window_std_mean_m", num(mean(g.std_))},
+                 {"magnitude_error_mean_pct", num(mean(g.mag))},
+                 {"magnitude_abs_error_mean_pct", num(mean(abs_mag))}});
         }
     }
     return {{"type", "sweep"},
@@ -288,9 +296,10 @@ std::string markdown_table(const nlohmann::json& agg) {
         return std::string(buf);
     };
     std::ostringstream s;
-    s << "| leak | position (m) | detected | delay p50 (s) | delay p95 (s) | position error mean (m) "
-         "| std (m) | mean abs (m) | magnitude error (%) |\n"
-      << "|---|---|---|---|---|---|---|---|---|\n";
+    s << "| leak | position (m) | detected | delay p50 (s) | delay p95 (s) | position error mean "
+         "(m) "
+         "| std (m) | mean abs (m) | magnitude error mean (%) | mean abs (%) |\n"
+      << "|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& r : agg["table"]) {
         s << "| " << r["leak"].get<std::string>() << " | " << cell(r["position_m"], "%.1f") << " | "
           << r["detected"].get<int>() << "/" << r["cases"].get<int>() << " | "
@@ -298,7 +307,8 @@ std::string markdown_table(const nlohmann::json& agg) {
           << cell(r["position_error_mean_m"], "%+.2f") << " | "
           << cell(r["position_error_std_m"], "%.2f") << " | "
           << cell(r["position_abs_error_mean_m"], "%.2f") << " | "
-          << cell(r["magnitude_error_mean_pct"], "%+.1f") << " |\n";
+          << cell(r["magnitude_error_mean_pct"], "%+.2f") << " | "
+          << cell(r["magnitude_abs_error_mean_pct"], "%.2f") << " |\n";
     }
     s << "\nFalse alarms: " << agg["false_alarms"].get<int>() << " in "
       << cell(agg["leak_free_s"].get<double>() / 3600.0, "%.1f") << " h of leak-free operation ("

@@ -14,7 +14,8 @@ void ThresholdTuner::add(const core::Estimate& e) {
 double ThresholdTuner::mean() const {
     if (phi_.empty()) return NAN;
     double s = 0;
-    for (double v : phi_) s += v;
+    for (double v : phi_)
+        s += v;
     return s / static_cast<double>(phi_.size());
 }
 
@@ -22,7 +23,8 @@ double ThresholdTuner::stddev() const {
     if (phi_.size() < 2) return NAN;
     const double m = mean();
     double s = 0;
-    for (double v : phi_) s += (v - m) * (v - m);
+    for (double v : phi_)
+        s += (v - m) * (v - m);
     return std::sqrt(s / static_cast<double>(phi_.size() - 1));
 }
 
@@ -45,9 +47,8 @@ std::string ThresholdTuner::snippet(const TuningOptions& o, const std::string& s
     char line[256];
     s << "# leaksim tune: " << phi_.size() << " leak-free samples in MONITORING from " << source
       << "\n";
-    std::snprintf(line, sizeof line,
-                  "# Phi (m3/s)^2: mean %.3e, std %.3e, min %.3e, max %.3e\n", mean(), stddev(),
-                  min(), max());
+    std::snprintf(line, sizeof line, "# Phi (m3/s)^2: mean %.3e, std %.3e, min %.3e, max %.3e\n",
+                  mean(), stddev(), min(), max());
     s << line;
     const double a = recommend(o);
     std::snprintf(line, sizeof line,

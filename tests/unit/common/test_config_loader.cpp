@@ -1,10 +1,10 @@
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-
 #include <fstream>
 #include <regex>
 #include <sstream>
 #include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 
 #include "leakd/common/config.hpp"
 #include "leakd/common/config_error.hpp"
@@ -169,11 +169,10 @@ TEST(ConfigLoader, ThePaperSchemeIsAConfigurationAway) {
     auto e = error_of(text);  // an adaptive threshold without learning is refused
     EXPECT_EQ(e.key(), "detector.learning");
     EXPECT_THAT(e.what(), HasSubstr("need learning.enabled: true"));
-    const auto c = load_config(std::string(LEAKD_SOURCE_DIR) + "/config/prototype.yaml",
-                               {"detector.learning.enabled=false",
-                                "detector.learning.adaptive_threshold=false",
-                                "detector.friction_law.model=scalar",
-                                "detector.isolation.method=exact"});
+    const auto c = load_config(
+        std::string(LEAKD_SOURCE_DIR) + "/config/prototype.yaml",
+        {"detector.learning.enabled=false", "detector.learning.adaptive_threshold=false",
+         "detector.friction_law.model=scalar", "detector.isolation.method=exact"});
     EXPECT_FALSE(c.engine.learning);
     EXPECT_EQ(c.engine.isolation_method, leakd::core::IsolationMethod::exact);
     EXPECT_EQ(c.engine.friction_law, leakd::core::FrictionLaw::Kind::constant);

@@ -2,15 +2,14 @@
 // EIGEN_RUNTIME_NO_MALLOC guard, through every state (start, monitoring, alarm, isolation,
 // fault, recovery, ack, rearm) and for N = 2 and N = 100.
 
-#include <gtest/gtest.h>
-
 #include <atomic>
 #include <cmath>
-#include <tuple>
 #include <cstdlib>
 #include <new>
+#include <tuple>
 
 #include <Eigen/Core>
+#include <gtest/gtest.h>
 
 #include "core_test_support.hpp"
 #include "leakd/core/engine.hpp"
@@ -25,11 +24,21 @@ void* operator new(std::size_t n) {
     if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
     throw std::bad_alloc();
 }
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void* operator new[](std::size_t n) {
+    return operator new(n);
+}
+void operator delete(void* p) noexcept {
+    std::free(p);
+}
+void operator delete[](void* p) noexcept {
+    std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+    std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+    std::free(p);
+}
 
 namespace {
 
@@ -73,19 +82,20 @@ TEST_P(NoAllocation, StepAllocatesNothingInAnyState) {
             saw[static_cast<int>(e.state)] = true;
         }
     };
-    run(35, 0, 0, false);         // STARTING, MONITORING
+    run(35, 0, 0, false);  // STARTING, MONITORING
     // A leak whose residuals are symmetric, so that adaptation cannot absorb them at any N.
     run(95, 5e-5, -5e-5, false);  // LEAK, ISOLATED
     engine.acknowledge();
-    run(6, 5e-5, -5e-5, true);    // FAULT with the alarm kept
-    run(6, 0, 0, false);          // recovery
+    run(6, 5e-5, -5e-5, true);  // FAULT with the alarm kept
+    run(6, 0, 0, false);        // recovery
     engine.rearm();
     run(35, 0, 0, false);
     Eigen::internal::set_is_malloc_allowed(true);
     g_counting = false;
 
     EXPECT_EQ(g_allocations.load(), 0) << "step() allocated";
-    for (int s = 0; s < 5; ++s) EXPECT_TRUE(saw[s]) << "state " << s << " not exercised";
+    for (int s = 0; s < 5; ++s)
+        EXPECT_TRUE(saw[s]) << "state " << s << " not exercised";
 }
 
 INSTANTIATE_TEST_SUITE_P(ReachesAndMethods, NoAllocation,

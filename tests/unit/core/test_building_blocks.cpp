@@ -1,6 +1,6 @@
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "leakd/core/fading_filter.hpp"
 #include "leakd/core/position_map.hpp"
@@ -18,10 +18,11 @@ TEST(FadingFilter, Equation31) {
 
 TEST(RunningWindow, MeanAndSpreadOfTheLastN) {
     RunningWindow w(4);
-    for (double v : {1.0, 2.0, 3.0, 4.0, 5.0, 6.0}) w.push(v);
+    for (double v : {1.0, 2.0, 3.0, 4.0, 5.0, 6.0})
+        w.push(v);
     EXPECT_TRUE(w.full());
-    EXPECT_DOUBLE_EQ(w.mean(), 4.5);                       // 3, 4, 5, 6
-    EXPECT_NEAR(w.stddev(), std::sqrt(1.25), 1e-12);       // population
+    EXPECT_DOUBLE_EQ(w.mean(), 4.5);                  // 3, 4, 5, 6
+    EXPECT_NEAR(w.stddev(), std::sqrt(1.25), 1e-12);  // population
     EXPECT_DOUBLE_EQ(w.oldest(0), 3.0);
     EXPECT_DOUBLE_EQ(w.oldest(3), 6.0);
     w.clear();
@@ -31,9 +32,11 @@ TEST(RunningWindow, MeanAndSpreadOfTheLastN) {
 
 TEST(RunningWindow, NoDriftOverManyLaps) {
     RunningWindow w(7);
-    for (long i = 0; i < 1000000; ++i) w.push(20.0 + 1e-3 * static_cast<double>((i * 7919) % 13));
+    for (long i = 0; i < 1000000; ++i)
+        w.push(20.0 + 1e-3 * static_cast<double>((i * 7919) % 13));
     double s = 0;
-    for (std::size_t i = 0; i < 7; ++i) s += w.oldest(i);
+    for (std::size_t i = 0; i < 7; ++i)
+        s += w.oldest(i);
     EXPECT_NEAR(w.mean(), s / 7, 1e-12);
 }
 

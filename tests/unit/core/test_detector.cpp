@@ -21,7 +21,7 @@ TEST(CrossCorrelation, FollowsEquations15And16) {
 TEST(CrossCorrelation, NegativeForALeakPositiveForACommonModeError) {
     core::CrossCorrelationDetector leak(0.99, 10), common(0.99, 10);
     for (int k = 0; k < 5000; ++k) {
-        leak.update(6e-5, -4e-5);    // r_in > 0, r_out < 0: a leak
+        leak.update(6e-5, -4e-5);     // r_in > 0, r_out < 0: a leak
         common.update(3e-5, 2.5e-5);  // same sign: friction mismatch or an O.P. transient
     }
     EXPECT_LT(leak.value(), 0.0);

@@ -1,6 +1,6 @@
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "core_test_support.hpp"
 #include "leakd/core/engine.hpp"
@@ -53,12 +53,14 @@ TEST(Engine, LeakGoesThroughLeakToIsolated) {
     r.feed(r.q, r.q, 200);
     auto e = r.feed(r.q + 6e-5, r.q - 4e-5, 1);
     int guard = 0;
-    while (!(e.events & core::event::alarm) && guard++ < 2000) e = r.feed(r.q + 6e-5, r.q - 4e-5, 1);
+    while (!(e.events & core::event::alarm) && guard++ < 2000)
+        e = r.feed(r.q + 6e-5, r.q - 4e-5, 1);
     ASSERT_EQ(e.state, EngineState::leak);
     EXPECT_TRUE(std::isfinite(e.friction_frozen));
     EXPECT_DOUBLE_EQ(e.friction, e.friction_frozen);
     EXPECT_TRUE(std::isnan(e.position_mean_m));  // settling
-    while (!(e.events & core::event::isolated) && guard++ < 4000) e = r.feed(r.q + 6e-5, r.q - 4e-5, 1);
+    while (!(e.events & core::event::isolated) && guard++ < 4000)
+        e = r.feed(r.q + 6e-5, r.q - 4e-5, 1);
     EXPECT_EQ(e.state, EngineState::isolated);
     EXPECT_TRUE(std::isfinite(e.position_mean_m));
     EXPECT_TRUE(std::isfinite(e.position_real_m));

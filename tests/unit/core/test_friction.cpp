@@ -34,7 +34,8 @@ TEST(FrictionEstimator, AdaptiveLoopConvergesFromTheDatasheetValue) {
     const double f = 0.0214;
     const double q = test::dw_flow(cfg.pipe, f, 5.0, 1.9);
     core::Estimate e;
-    for (int k = 0; k < 5000; ++k) e = engine.step(test::steady_sample(k * 0.118, q, q, 5.0, 1.9));
+    for (int k = 0; k < 5000; ++k)
+        e = engine.step(test::steady_sample(k * 0.118, q, q, 5.0, 1.9));
     EXPECT_NEAR(e.friction / f, 1.0, 1e-9);
     EXPECT_NEAR(e.q_in_hat_m3s / q, 1.0, 1e-9);
     EXPECT_EQ(e.state, core::EngineState::monitoring);
@@ -62,17 +63,20 @@ TEST(FrictionFreezer, WindowOf29AveragesExactlyTheSamplesItNames) {
     // f̂(j) = j; alarm at k_a = 999, W = 170, ω0 = 127:
     // mean of j = 999−127−170+1 = 703 … 999−127 = 872, i.e. 787.5.
     core::FrictionFreezer frz(170, 127);
-    for (int j = 0; j <= 999; ++j) frz.push(static_cast<double>(j));
+    for (int j = 0; j <= 999; ++j)
+        frz.push(static_cast<double>(j));
     EXPECT_DOUBLE_EQ(frz.freeze(), 787.5);
     // With ω0 = 0 and W = 1 it is f̂(k_a) itself.
     core::FrictionFreezer now(1, 0);
-    for (int j = 0; j <= 10; ++j) now.push(j * 2.0);
+    for (int j = 0; j <= 10; ++j)
+        now.push(j * 2.0);
     EXPECT_DOUBLE_EQ(now.freeze(), 20.0);
 }
 
 TEST(FrictionFreezer, ShortHistoryAveragesWhatExists) {
     core::FrictionFreezer frz(10, 5);
-    for (int j = 0; j < 8; ++j) frz.push(static_cast<double>(j));  // k_a = 7
+    for (int j = 0; j < 8; ++j)
+        frz.push(static_cast<double>(j));  // k_a = 7
     // lags 5..14 wanted, lags 5, 6, 7 exist: values 2, 1, 0.
     EXPECT_DOUBLE_EQ(frz.freeze(), 1.0);
     core::FrictionFreezer tiny(10, 5);

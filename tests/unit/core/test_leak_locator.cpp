@@ -1,6 +1,6 @@
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "core_test_support.hpp"
 #include "leakd/core/leak_locator.hpp"
@@ -27,7 +27,8 @@ SteadyLeak steady_leak(double z, double q_in, double leak) {
 
 double locate(const SteadyLeak& s, IsolationMethod m) {
     LeakLocator loc(85.0, 0.995, 0);
-    for (int k = 0; k < 20000; ++k) loc.update(s.q_in - s.q_hat, s.q_out - s.q_hat, s.q_hat, s.q_hat);
+    for (int k = 0; k < 20000; ++k)
+        loc.update(s.q_in - s.q_hat, s.q_out - s.q_hat, s.q_hat, s.q_hat);
     return loc.position(m);
 }
 

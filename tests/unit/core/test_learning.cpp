@@ -1,9 +1,9 @@
 // Beyond the paper: leak-free learning, the anchored friction law and steady-state isolation.
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <random>
+
+#include <gtest/gtest.h>
 
 #include "core_test_support.hpp"
 #include "leakd/core/engine.hpp"
@@ -22,11 +22,13 @@ const double re_per_q = D / (A * 1e-6);
 
 TEST(LeakFreeLearner, LearnsThroughItsDelayLine) {
     core::LeakFreeLearner l({10.0, 1.0, 0.1, 10.0});  // τ = 10 s, delay 1 s = 10 samples
-    for (int k = 0; k < 10; ++k) l.add({0.005 + 1e-6, 0.005, 5.0, 2.0, 0.02, -1e-11});
+    for (int k = 0; k < 10; ++k)
+        l.add({0.005 + 1e-6, 0.005, 5.0, 2.0, 0.02, -1e-11});
     EXPECT_EQ(l.state().seconds, 0.0);  // nothing has come through yet
     l.add({0.005 + 1e-6, 0.005, 5.0, 2.0, 0.02, -1e-11});
     EXPECT_NEAR(l.state().seconds, 0.1, 1e-12);
-    for (int k = 0; k < 200; ++k) l.add({0.005 + 1e-6, 0.005, 5.0, 2.0, 0.02, -1e-11});
+    for (int k = 0; k < 200; ++k)
+        l.add({0.005 + 1e-6, 0.005, 5.0, 2.0, 0.02, -1e-11});
     const auto s = l.state();
     EXPECT_TRUE(s.valid);
     EXPECT_NEAR(s.flow_offset, 1e-6, 1e-15);
@@ -42,7 +44,8 @@ TEST(LeakFreeLearner, StartsAsAPlainMeanThenForgets) {
     l.add({0, 0, 0, 0, 1.0, 0});
     l.add({0, 0, 0, 0, 3.0, 0});
     EXPECT_NEAR(l.state().friction, 2.0, 1e-15);  // plain mean of the first samples
-    for (int k = 0; k < 200; ++k) l.add({0, 0, 0, 0, 5.0, 0});
+    for (int k = 0; k < 200; ++k)
+        l.add({0, 0, 0, 0, 5.0, 0});
     EXPECT_NEAR(l.state().friction, 5.0, 1e-6);  // the old values are forgotten
     l.clear();
     EXPECT_FALSE(l.state().valid);
@@ -60,8 +63,8 @@ TEST(AnchoredLaw, PassesThroughItsAnchorAndRecoversTheRoughness) {
         EXPECT_NEAR(law(x), core::swamee_jain(x * re_per_q, 4.4e-5, D), 1e-9);
     // Below the smooth-pipe value: smooth shape, scaled to pass through the anchor.
     const double f_smooth = core::swamee_jain(q * re_per_q, 0.0, D);
-    const auto low = FrictionLaw::anchored(FrictionLaw::Kind::swamee_jain, 0.95 * f_smooth, q, D,
-                                           re_per_q, 0);
+    const auto low =
+        FrictionLaw::anchored(FrictionLaw::Kind::swamee_jain, 0.95 * f_smooth, q, D, re_per_q, 0);
     EXPECT_EQ(low.roughness_m, 0.0);
     EXPECT_NEAR(low(q), 0.95 * f_smooth, 1e-15);
     // The power law: f = c·Re^−n through the anchor, with the given n.
@@ -96,7 +99,8 @@ TEST(SteadyStateIsolator, ExactOnTheSteadyStateOfAFlowDependentLaw) {
         core::SteadyStateIsolator iso(isolator_params());
         iso.start(law, 0.0, 0.0);
         const Profile p = leaking(law, z, 0.0049, 1e-4, 4.8);
-        for (int k = 0; k < 500; ++k) iso.add(p.q_in, p.q_out, p.h_in, p.h_out);
+        for (int k = 0; k < 500; ++k)
+            iso.add(p.q_in, p.q_out, p.h_in, p.h_out);
         EXPECT_NEAR(iso.position(), z, 1e-6) << "z = " << z;
         EXPECT_NEAR(iso.leak_flow(), 1e-4, 1e-15);
     }
@@ -113,7 +117,8 @@ TEST(SteadyStateIsolator, OperatingPointChangesAndOffsetsAreHandled) {
     iso.start(law, offset, 0.0);
     const Profile a = leaking(law, 31.0, 0.0049, 1e-4, 4.8);
     const Profile b = leaking(law, 31.0, 0.0053, 1.05e-4, 5.6);  // the pump sped up
-    for (int k = 0; k < 400; ++k) iso.add(a.q_in + offset / 2, a.q_out - offset / 2, a.h_in, a.h_out);
+    for (int k = 0; k < 400; ++k)
+        iso.add(a.q_in + offset / 2, a.q_out - offset / 2, a.h_in, a.h_out);
     // The change itself is a transient: left out, then the hold-off.
     for (int k = 0; k < 20; ++k) {
         const double x = k / 20.0;
@@ -121,7 +126,8 @@ TEST(SteadyStateIsolator, OperatingPointChangesAndOffsetsAreHandled) {
                 a.h_out + x * (b.h_out - a.h_out));
     }
     EXPECT_EQ(iso.segment_samples(), 0u);
-    for (int k = 0; k < 400; ++k) iso.add(b.q_in + offset / 2, b.q_out - offset / 2, b.h_in, b.h_out);
+    for (int k = 0; k < 400; ++k)
+        iso.add(b.q_in + offset / 2, b.q_out - offset / 2, b.h_in, b.h_out);
     EXPECT_NEAR(iso.position(), 31.0, 1e-6);
     EXPECT_NEAR(iso.leak_flow(), 1.05e-4, 1e-12);  // the current segment's
     EXPECT_EQ(iso.samples(), 400u + 400u - 128u);  // 15 s hold-off = 128 samples
@@ -167,7 +173,8 @@ TEST(EngineLearning, AMeterOffsetIsLearntAndRaisesNoAlarm) {
     core::Estimate e;
     for (int k = 0; k < 5000; ++k) {
         const double w = 1e-9 * std::sin(0.3 * k);
-        e = engine.step(test::steady_sample(k * cfg.sample_period_s, q + offset + w, q + w, 5.0, 2.0));
+        e = engine.step(
+            test::steady_sample(k * cfg.sample_period_s, q + offset + w, q + w, 5.0, 2.0));
         ASSERT_EQ(e.events & core::event::alarm, 0u) << "at sample " << k;
     }
     EXPECT_NEAR(e.flow_offset_m3s, offset, 1e-9);

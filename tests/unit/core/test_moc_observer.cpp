@@ -1,7 +1,7 @@
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "core_test_support.hpp"
 #include "leakd/core/moc_observer.hpp"
@@ -26,10 +26,12 @@ TEST_P(SteadyConvergence, ConvergesToDarcyWeisbachFlow) {
     obs.initialise_steady(4.0, 2.5, FrictionLaw::constant_f(0.8 * f));
     // Friction damps the pipe's oscillation; a few hundred wave periods is ample.
     const int steps = 4000 * n;
-    for (int k = 0; k < steps; ++k) obs.step(h_in, h_out, f);
+    for (int k = 0; k < steps; ++k)
+        obs.step(h_in, h_out, f);
     EXPECT_NEAR(obs.q_in() / expected, 1.0, 1e-9) << "N = " << n;
     EXPECT_NEAR(obs.q_out() / expected, 1.0, 1e-9) << "N = " << n;
-    for (double q : obs.flows()) EXPECT_NEAR(q / expected, 1.0, 1e-9);
+    for (double q : obs.flows())
+        EXPECT_NEAR(q / expected, 1.0, 1e-9);
     // Heads linear between the ends in steady state.
     for (int i = 0; i <= n; ++i) {
         const double x = static_cast<double>(i) / n;
@@ -47,8 +49,10 @@ TEST(MocObserver, SteadyInitialStateIsAFixedPoint) {
         obs.initialise_steady(5.0, 1.9, FrictionLaw::constant_f(0.021));
         const double q0 = obs.q_in();
         EXPECT_NEAR(q0, leakd::test::dw_flow(pipe, 0.021, 5.0, 1.9), 1e-15);
-        for (int k = 0; k < 50; ++k) obs.step(5.0, 1.9, 0.021);
-        for (double q : obs.flows()) EXPECT_NEAR(q, q0, 1e-16);
+        for (int k = 0; k < 50; ++k)
+            obs.step(5.0, 1.9, 0.021);
+        for (double q : obs.flows())
+            EXPECT_NEAR(q, q0, 1e-16);
     }
 }
 
@@ -62,7 +66,8 @@ TEST(MocObserver, InterleavedSubGridsCarryNoRipple) {
         obs.step(5.0, 2.0, 0.021);
         q.push_back(obs.q_in());
     }
-    for (std::size_t k = 2; k < q.size(); ++k) EXPECT_NEAR(q[k], q[k - 1], 1e-16);
+    for (std::size_t k = 2; k < q.size(); ++k)
+        EXPECT_NEAR(q[k], q[k - 1], 1e-16);
 }
 
 TEST(MocObserver, ScalarAndConstantLawStepsAgree) {
@@ -76,7 +81,8 @@ TEST(MocObserver, ScalarAndConstantLawStepsAgree) {
         a.step(hin, 2.0, 0.021);
         b.step(hin, 2.0, FrictionLaw::constant_f(0.021));
     }
-    for (int i = 0; i <= 10; ++i) EXPECT_DOUBLE_EQ(a.flows()[i], b.flows()[i]);
+    for (int i = 0; i <= 10; ++i)
+        EXPECT_DOUBLE_EQ(a.flows()[i], b.flows()[i]);
 }
 
 TEST(MocObserver, FlowDependentLawSteadyStateMatchesItsFixedPoint) {
@@ -92,8 +98,10 @@ TEST(MocObserver, FlowDependentLawSteadyStateMatchesItsFixedPoint) {
     // The steady flow satisfies Darcy–Weisbach with the friction at that flow.
     EXPECT_NEAR(leakd::test::dw_drop(pipe, law(q), 85.0, q), 3.0, 1e-12);
     obs.initialise_steady(5.0, 2.0, law);
-    for (int k = 0; k < 100; ++k) obs.step(5.0, 2.0, law);
-    for (double x : obs.flows()) EXPECT_NEAR(x / q, 1.0, 1e-12);
+    for (int k = 0; k < 100; ++k)
+        obs.step(5.0, 2.0, law);
+    for (double x : obs.flows())
+        EXPECT_NEAR(x / q, 1.0, 1e-12);
 }
 
 TEST(MocObserver, RegressorsGiveTheBoundaryFlowsOfTheNextStep) {
@@ -101,7 +109,8 @@ TEST(MocObserver, RegressorsGiveTheBoundaryFlowsOfTheNextStep) {
     const auto pipe = leakd::test::prototype_pipe();
     MocObserver obs(derive_pipe(pipe, 3, 85.0 / (3 * 360.3543)));
     obs.initialise_steady(5.0, 2.0, FrictionLaw::constant_f(0.02));
-    for (int k = 0; k < 7; ++k) obs.step(5.0 + 0.1 * k, 2.0 - 0.05 * k, 0.02);
+    for (int k = 0; k < 7; ++k)
+        obs.step(5.0 + 0.1 * k, 2.0 - 0.05 * k, 0.02);
     const auto r = obs.regressors(5.9, 1.5);
     obs.step(5.9, 1.5, 0.023);
     EXPECT_NEAR(obs.q_in(), r.alpha_in - 0.023 * r.beta_in, 1e-16);

@@ -14,8 +14,8 @@ TEST(PipeParameters, WaveSpeedOfThePrototypeFromEquation3) {
     const auto d = derive_pipe(leakd::test::prototype_pipe(), 2, 0.118);
     EXPECT_NEAR(d.wave_speed_ms, 360.35341, 1e-5);
     EXPECT_TRUE(d.wave_speed_computed);
-    EXPECT_NEAR(d.model_dt_s, 0.11793978, 1e-8);             // 85/(2·b), (30)
-    EXPECT_NEAR(d.area_m2, 3.16692174e-3, 1e-11);            // π·0.0635²/4
+    EXPECT_NEAR(d.model_dt_s, 0.11793978, 1e-8);                 // 85/(2·b), (30)
+    EXPECT_NEAR(d.area_m2, 3.16692174e-3, 1e-11);                // π·0.0635²/4
     EXPECT_NEAR(d.ca, 9.81 * 3.16692174e-3 / 360.35341, 1e-10);  // gA/b
     EXPECT_DOUBLE_EQ(d.reach_length_m, 42.5);
     EXPECT_NEAR(d.courant, 360.35341 * 0.118 / 42.5, 1e-7);

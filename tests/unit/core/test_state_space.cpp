@@ -1,12 +1,11 @@
 // N = 2: the explicit recurrences (32)–(34) equal the paper's state-space form (35),
 // x(k+1) = A⁻¹[B x(k) + C(x(k), f) + D u(k+1) + E u(k)], solved with Eigen.
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <random>
 
 #include <Eigen/Dense>
+#include <gtest/gtest.h>
 
 #include "core_test_support.hpp"
 #include "leakd/core/moc_observer.hpp"
@@ -31,7 +30,7 @@ TEST(StateSpace35, ExplicitRecurrencesEqualTheMatrixForm) {
     double worst = 0.0;
     for (int trial = 0; trial < 1000; ++trial) {
         const double f = fr(rng);
-        const double rdt = f * d.friction_term_s_per_m3;  // RΔt
+        const double rdt = f * d.friction_term_s_per_m3;                // RΔt
         Eigen::Vector4d x(flow(rng), flow(rng), head(rng), flow(rng));  // [Q0, Q1, H1, Q2]
         const Eigen::Vector2d u_k(head(rng), head(rng));
         const Eigen::Vector2d u_k1(head(rng), head(rng));

@@ -23,12 +23,12 @@ struct ValveConfig {
 };
 
 struct Config {
-    std::string path;            ///< where it was loaded from
-    core::EngineConfig engine;   ///< sections pipe and detector
+    std::string path;           ///< where it was loaded from
+    core::EngineConfig engine;  ///< sections pipe and detector
     std::vector<ValveConfig> valves;
-    DaqConfig daq;               ///< section daq (hal/)
-    DaemonConfig daemon;         ///< section daemon (leakd)
-    RecordingConfig recording;   ///< section recording (leakd)
+    DaqConfig daq;              ///< section daq (hal/)
+    DaemonConfig daemon;        ///< section daemon (leakd)
+    RecordingConfig recording;  ///< section recording (leakd)
     /// section plant (src/plant): absent in a real board's config; scenario.hpp's
     /// configured_plant() gives the prototype's plant then.
     std::optional<plant::PlantConfig> plant;

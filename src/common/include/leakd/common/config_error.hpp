@@ -13,14 +13,14 @@ struct SourceLocation {
 };
 
 class ConfigError : public std::runtime_error {
-public:
+  public:
     ConfigError(SourceLocation where, std::string key, const std::string& message);
 
     [[nodiscard]] const SourceLocation& where() const { return where_; }
     [[nodiscard]] const std::string& key() const { return key_; }
     [[nodiscard]] const std::string& message() const { return message_; }
 
-private:
+  private:
     SourceLocation where_;
     std::string key_;
     std::string message_;

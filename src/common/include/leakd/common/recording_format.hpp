@@ -15,7 +15,7 @@
 namespace leakd::common {
 
 class RecordingFormat {
-public:
+  public:
     /// `valves`: the names of the driven valves, one column each (their opening, %).
     explicit RecordingFormat(std::vector<std::string> valves);
 
@@ -32,7 +32,7 @@ public:
     /// Upper bound of one row's length, to reserve buffers.
     [[nodiscard]] std::size_t max_row_length() const;
 
-private:
+  private:
     std::vector<std::string> valves_;
     std::string header_;
 };

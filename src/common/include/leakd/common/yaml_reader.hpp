@@ -44,7 +44,7 @@ struct YamlSource {
 };
 
 class YamlMap {
-public:
+  public:
     /// Loads a file. Throws ConfigError for an unreadable file or a YAML syntax error, and
     /// when the document is not a mapping.
     static YamlMap load_file(const std::string& path);
@@ -103,7 +103,7 @@ public:
     [[nodiscard]] const std::string& file() const { return source_->file; }
     [[nodiscard]] const YAML::Node& node() const { return node_; }
 
-private:
+  private:
     template <class E>
     E choice_impl(const std::string& key, const E* fallback,
                   std::initializer_list<std::pair<const char*, E>> options) {

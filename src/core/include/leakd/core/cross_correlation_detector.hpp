@@ -10,7 +10,7 @@
 namespace leakd::core {
 
 class CrossCorrelationDetector {
-public:
+  public:
     CrossCorrelationDetector(double lambda, int shifts)
         : lambda_(lambda),
           phi_(static_cast<std::size_t>(shifts) + 1, 0.0),
@@ -25,8 +25,7 @@ public:
         double total = 0.0;
         for (std::size_t tau = 0; tau < m1; ++tau) {
             // Shifts reaching before the first sample have no product yet: they decay only.
-            const double product =
-                tau < filled_ ? r_in * r_out_history_[(head_ + tau) % m1] : 0.0;
+            const double product = tau < filled_ ? r_in * r_out_history_[(head_ + tau) % m1] : 0.0;
             phi_[tau] = lambda_ * phi_[tau] + (1.0 - lambda_) * product;
             total += phi_[tau];
         }
@@ -35,8 +34,10 @@ public:
     }
 
     void reset() {
-        for (double& p : phi_) p = 0.0;
-        for (double& r : r_out_history_) r = 0.0;
+        for (double& p : phi_)
+            p = 0.0;
+        for (double& r : r_out_history_)
+            r = 0.0;
         filled_ = 0;
         big_phi_ = 0.0;
     }
@@ -45,7 +46,7 @@ public:
     [[nodiscard]] double phi(int tau) const { return phi_[static_cast<std::size_t>(tau)]; }
     [[nodiscard]] int shifts() const { return static_cast<int>(phi_.size()) - 1; }
 
-private:
+  private:
     double lambda_;
     std::vector<double> phi_;
     std::vector<double> r_out_history_;

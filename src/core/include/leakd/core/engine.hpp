@@ -24,7 +24,7 @@
 namespace leakd::core {
 
 class Engine {
-public:
+  public:
     /// Validates the configuration (throws ParameterError) and allocates every buffer.
     explicit Engine(const EngineConfig& config);
 
@@ -49,7 +49,7 @@ public:
     /// The friction law in use after the alarm.
     [[nodiscard]] const FrictionLaw& frozen_law() const { return law_; }
 
-private:
+  private:
     void start(const Sample& s);
     void restart_after_fault(const Sample& s);
     void raise_alarm(double t_s);
@@ -70,26 +70,26 @@ private:
     LeakLocator locator_;
     RunningWindow magnitude_, balance_, positions_;
     LeakFreeLearner learner_;
-    LearntState learnt_;         ///< frozen at the alarm
+    LearntState learnt_;  ///< frozen at the alarm
     SteadyStateIsolator steady_;
-    FrictionLaw law_;            ///< after the alarm
-    bool use_law_ = false;       ///< the observer follows law_ per reach after the alarm
-    double threshold_ = 0.0;     ///< a, adaptive or configured
+    FrictionLaw law_;         ///< after the alarm
+    bool use_law_ = false;    ///< the observer follows law_ per reach after the alarm
+    double threshold_ = 0.0;  ///< a, adaptive or configured
 
     std::uint64_t startup_samples_, recovery_samples_, settle_samples_;
 
     EngineState state_ = EngineState::starting;
     EngineState state_before_fault_ = EngineState::starting;
     bool started_ = false;
-    bool latched_ = false;       ///< a leak alarm is raised (until rearm)
+    bool latched_ = false;  ///< a leak alarm is raised (until rearm)
     bool acknowledged_ = false;
     bool frozen_ = false;
     double friction_frozen_ = Estimate::none;
     double alarm_t_s_ = Estimate::none;
     double phi_at_alarm_ = Estimate::none;
-    std::uint64_t k_ = 0;               ///< samples processed
-    std::uint64_t warmup_left_ = 0;     ///< samples until STARTING ends, or decisions resume
-    std::uint64_t isolate_from_ = 0;    ///< sample index from which positions are estimated
+    std::uint64_t k_ = 0;             ///< samples processed
+    std::uint64_t warmup_left_ = 0;   ///< samples until STARTING ends, or decisions resume
+    std::uint64_t isolate_from_ = 0;  ///< sample index from which positions are estimated
     std::uint8_t fault_mask_ = 0;
     std::uint32_t pending_events_ = 0;  ///< from ack/rearm, reported with the next sample
     EngineState last_reported_ = EngineState::starting;

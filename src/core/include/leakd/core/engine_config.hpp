@@ -18,8 +18,8 @@ enum class InitialFriction { datasheet, swamee_jain };
 
 struct EngineConfig {
     PipeParameters pipe;
-    int reaches = 2;                 ///< N
-    double sample_period_s = 0.118;  ///< must match Z/(N·b) within 1 %
+    int reaches = 2;                         ///< N
+    double sample_period_s = 0.118;          ///< must match Z/(N·b) within 1 %
     std::vector<PositionPair> position_map;  ///< (real, equivalent) pairs
 
     double filter_alpha = 0.95;  ///< α of (31)
@@ -54,16 +54,17 @@ struct EngineConfig {
     // learning while leak-free (docs/algorithm.md, "Learning"); frozen at the alarm
     bool learning = false;
     double learning_time_constant_s = 120.0;
-    double learning_delay_s = 60.0;     ///< data reaches the statistics this much later
-    double learning_min_s = 60.0;       ///< they are used after this much leak-free data
-    double learning_shape_time_constant_s = 60.0;  ///< the recent operating point, for the law's shape
+    double learning_delay_s = 60.0;  ///< data reaches the statistics this much later
+    double learning_min_s = 60.0;    ///< they are used after this much leak-free data
+    double learning_shape_time_constant_s =
+        60.0;                              ///< the recent operating point, for the law's shape
     double learning_correlation_s = 30.0;  ///< correlation time of f̂, for f̄'s uncertainty
-    bool learn_flow_offset = true;      ///< remove the meters' differential offset
+    bool learn_flow_offset = true;         ///< remove the meters' differential offset
     /// a = min(threshold_floor, mean(Φ) − k·std(Φ)) once the learner has a time constant of
     /// data (`threshold` until then): guideline 1 on line, never more sensitive than the floor.
     bool adaptive_threshold = false;
     double threshold_floor = -1e-9;
-    double threshold_sigmas = 20.0;     ///< k
+    double threshold_sigmas = 20.0;  ///< k
 
     /// The friction after the alarm: constant = the paper's one frozen factor; swamee_jain or
     /// power = a law through the learnt (Q̄, f̄), evaluated per reach with its own flow.

@@ -18,11 +18,11 @@ std::string_view state_name(EngineState s);
 /// Things that happened at this sample (bit flags).
 namespace event {
 inline constexpr std::uint32_t state_changed = 1u << 0;
-inline constexpr std::uint32_t alarm = 1u << 1;        ///< leak alarm raised
-inline constexpr std::uint32_t isolated = 1u << 2;     ///< position settled (window full)
-inline constexpr std::uint32_t fault_begin = 1u << 3;  ///< a channel failed
-inline constexpr std::uint32_t fault_end = 1u << 4;    ///< all channels good again
-inline constexpr std::uint32_t fault_change = 1u << 5; ///< the set of failed channels changed
+inline constexpr std::uint32_t alarm = 1u << 1;         ///< leak alarm raised
+inline constexpr std::uint32_t isolated = 1u << 2;      ///< position settled (window full)
+inline constexpr std::uint32_t fault_begin = 1u << 3;   ///< a channel failed
+inline constexpr std::uint32_t fault_end = 1u << 4;     ///< all channels good again
+inline constexpr std::uint32_t fault_change = 1u << 5;  ///< the set of failed channels changed
 inline constexpr std::uint32_t acknowledged = 1u << 6;
 inline constexpr std::uint32_t rearmed = 1u << 7;
 }  // namespace event
@@ -42,10 +42,10 @@ struct Estimate {
     double phi = none;        ///< Φ(k), (m³/s)²
     double threshold = none;  ///< a
     // friction
-    double friction = none;          ///< in use by the observer (f̂, or frozen)
-    double friction_in = none;       ///< (26), NaN when guarded
-    double friction_out = none;      ///< (27)
-    double friction_frozen = none;   ///< (29), after the alarm
+    double friction = none;         ///< in use by the observer (f̂, or frozen)
+    double friction_in = none;      ///< (26), NaN when guarded
+    double friction_out = none;     ///< (27)
+    double friction_frozen = none;  ///< (29), after the alarm
     // alarm and isolation
     EngineState state = EngineState::starting;
     std::uint32_t events = 0;
@@ -55,12 +55,12 @@ struct Estimate {
     double position_m = none;       ///< this sample's position estimate (equivalent length)
     double position_mean_m = none;  ///< mean over the isolation window
     double position_std_m = none;
-    double position_real_m = none;  ///< position_mean_m on the real pipe
-    double position_ci95_m = none;  ///< steady_state isolation: 95 % half-width
+    double position_real_m = none;        ///< position_mean_m on the real pipe
+    double position_ci95_m = none;        ///< steady_state isolation: 95 % half-width
     double leak_flow_m3s = none;          ///< (20)
     double leak_flow_balance_m3s = none;  ///< window mean of Qin − Qout
-    double flow_offset_m3s = none;  ///< learnt differential offset of the meters (frozen)
-    double phi_std = none;          ///< learnt spread of Φ in leak-free operation
+    double flow_offset_m3s = none;        ///< learnt differential offset of the meters (frozen)
+    double phi_std = none;                ///< learnt spread of Φ in leak-free operation
     std::array<ChannelStatus, channel_count> status{};
     std::uint8_t fault_mask = 0;  ///< bit i: channel i failed
 };

@@ -4,7 +4,7 @@
 namespace leakd::core {
 
 class FadingFilter {
-public:
+  public:
     explicit FadingFilter(double alpha = 0.0) : alpha_(alpha) {}
 
     /// Starts the filter at a value (the first sample), so it has no start-up transient.
@@ -29,7 +29,7 @@ public:
         primed_ = false;
     }
 
-private:
+  private:
     double alpha_;
     double value_ = 0.0;
     bool primed_ = false;

@@ -12,15 +12,15 @@
 namespace leakd::core {
 
 struct FrictionEstimatorParams {
-    double zeta = 0.05;            ///< ζ of (28)
-    double min_flow_m3s = 0.0;     ///< below this boundary flow β is too small to divide by
-    double f_min = 0.0;            ///< plausible range of the combined estimate
+    double zeta = 0.05;         ///< ζ of (28)
+    double min_flow_m3s = 0.0;  ///< below this boundary flow β is too small to divide by
+    double f_min = 0.0;         ///< plausible range of the combined estimate
     double f_max = 1.0;
 };
 
 /// The two least-squares estimators (26)–(27) and their combination (28).
 class FrictionEstimator {
-public:
+  public:
     FrictionEstimator(const FrictionEstimatorParams& p, double friction_term_s_per_m3)
         : p_(p), beta_min_(friction_term_s_per_m3 * p.min_flow_m3s * p.min_flow_m3s) {}
 
@@ -35,8 +35,8 @@ public:
     /// moves f_in and f_out in opposite directions, possibly out of range one by one, while
     /// their mean stays plausible, so a single estimator must not be discarded for its value.
     double update(const FrictionRegressors& r, double q_in, double q_out) {
-        f_in_ = estimate(r.alpha_in, r.beta_in, q_in);     // (26)
-        f_out_ = estimate(r.alpha_out, r.beta_out, q_out); // (27)
+        f_in_ = estimate(r.alpha_in, r.beta_in, q_in);      // (26)
+        f_out_ = estimate(r.alpha_out, r.beta_out, q_out);  // (27)
         double sum = 0.0;
         int count = 0;
         if (!std::isnan(f_in_)) {
@@ -58,7 +58,7 @@ public:
     [[nodiscard]] double f_in() const { return f_in_; }
     [[nodiscard]] double f_out() const { return f_out_; }
 
-private:
+  private:
     [[nodiscard]] double estimate(double alpha, double beta, double q) const {
         if (!(std::abs(beta) > beta_min_) || beta == 0.0)
             return std::numeric_limits<double>::quiet_NaN();
@@ -75,7 +75,7 @@ private:
 
 /// Keeps the history of f̂ needed by (29): f_frz = (1/W)·Σ_{j=k_a−ω0−W+1..k_a−ω0} f̂(j).
 class FrictionFreezer {
-public:
+  public:
     FrictionFreezer(int window_w, int offset_omega0)
         : w_(static_cast<std::size_t>(window_w)),
           omega0_(static_cast<std::size_t>(offset_omega0)),
@@ -106,7 +106,7 @@ public:
     [[nodiscard]] std::size_t window() const { return w_; }
     [[nodiscard]] std::size_t offset() const { return omega0_; }
 
-private:
+  private:
     std::size_t w_, omega0_;
     RunningWindow history_;
 };

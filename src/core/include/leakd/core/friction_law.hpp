@@ -26,13 +26,13 @@ inline double swamee_jain_roughness(double f, double reynolds, double diameter_m
 struct FrictionLaw {
     enum class Kind { constant, swamee_jain, power };
     Kind kind = Kind::constant;
-    double f = 0.0;             ///< constant: the friction factor
-    double roughness_m = 0.0;   ///< swamee_jain: absolute roughness
-    double c = 0.0;             ///< power: f = c·Re^−n
+    double f = 0.0;            ///< constant: the friction factor
+    double roughness_m = 0.0;  ///< swamee_jain: absolute roughness
+    double c = 0.0;            ///< power: f = c·Re^−n
     double n = 0.0;
-    double diameter_m = 0.0;    ///< to form Re = |Q|·D/(A·ν) = 4|Q|/(π·D·ν)
+    double diameter_m = 0.0;         ///< to form Re = |Q|·D/(A·ν) = 4|Q|/(π·D·ν)
     double reynolds_per_flow = 0.0;  ///< D/(A·ν), s/m³
-    double scale = 1.0;         ///< swamee_jain, power: multiplies the law (its anchored level)
+    double scale = 1.0;  ///< swamee_jain, power: multiplies the law (its anchored level)
 
     static FrictionLaw constant_f(double value) {
         FrictionLaw law;

@@ -22,15 +22,15 @@ struct LearnerParams {
     double time_constant_s = 120.0;  ///< of the exponentially weighted statistics
     double delay_s = 60.0;           ///< data reaches the statistics this much later
     double sample_period_s = 0.118;
-    double min_s = 60.0;             ///< the statistics are valid after this much data
+    double min_s = 60.0;  ///< the statistics are valid after this much data
     // The friction law fitted to the leak-free data: its shape (Swamee–Jain through the
     // recent operating point, or Re^−n), and its level, the exponentially weighted mean of
     // f̂(k)/shape(Q(k)) — each sample normalised by the shape at its own flow, so that data
     // from several operating points agree instead of blending.
     FrictionLaw::Kind law = FrictionLaw::Kind::constant;
     double diameter_m = 0.0;
-    double reynolds_per_flow = 0.0;      ///< D/(A·ν)
-    double exponent = 0.2;               ///< power law's n
+    double reynolds_per_flow = 0.0;       ///< D/(A·ν)
+    double exponent = 0.2;                ///< power law's n
     double shape_time_constant_s = 60.0;  ///< data behind the shape, chosen once
     /// The law is learnt from the steady-state equation the isolation solves,
     /// Hin − Hout = K·Z·f(Q)·Q|Q| with K = 1/(2gDA²), on steady samples only (a filtered head
@@ -52,7 +52,7 @@ struct LearnerInput {
 
 /// Exponentially weighted mean and variance (West's update).
 class EwStat {
-public:
+  public:
     void add(double x, double w) {
         if (n_ == 0) {
             mean_ = x;
@@ -69,28 +69,28 @@ public:
     [[nodiscard]] double stddev() const { return std::sqrt(std::max(var_, 0.0)); }
     [[nodiscard]] std::size_t count() const { return n_; }
 
-private:
+  private:
     std::size_t n_ = 0;
     double mean_ = 0.0, var_ = 0.0;
 };
 
 /// The learnt values, as frozen at the alarm.
 struct LearntState {
-    bool valid = false;          ///< enough leak-free data (LearnerParams::min_s) has been seen
-    double flow_offset = 0.0;    ///< δ = E[Qin − Qout], m³/s
-    double friction = 0.0;       ///< f̄
-    double friction_std = 0.0;   ///< spread of f̂ (not of its mean)
-    double flow = 0.0;           ///< Q̄ = E[(Qin + Qout)/2], recent (shape time constant)
-    FrictionLaw law;             ///< f(Q) fitted to the leak-free data
+    bool valid = false;             ///< enough leak-free data (LearnerParams::min_s) has been seen
+    double flow_offset = 0.0;       ///< δ = E[Qin − Qout], m³/s
+    double friction = 0.0;          ///< f̄
+    double friction_std = 0.0;      ///< spread of f̂ (not of its mean)
+    double flow = 0.0;              ///< Q̄ = E[(Qin + Qout)/2], recent (shape time constant)
+    FrictionLaw law;                ///< f(Q) fitted to the leak-free data
     double law_relative_std = 0.0;  ///< spread of the normalised samples behind its level
-    double head_drop = 0.0;      ///< E[Hin − Hout]
+    double head_drop = 0.0;         ///< E[Hin − Hout]
     double phi_mean = 0.0;
     double phi_std = 0.0;
-    double seconds = 0.0;        ///< leak-free time behind the statistics
+    double seconds = 0.0;  ///< leak-free time behind the statistics
 };
 
 class LeakFreeLearner {
-public:
+  public:
     explicit LeakFreeLearner(const LearnerParams& p);
 
     /// Feeds a leak-free (MONITORING) sample; it reaches the statistics after the delay.
@@ -103,7 +103,7 @@ public:
     /// The statistics now (they lag the data by the delay).
     [[nodiscard]] LearntState state() const;
 
-private:
+  private:
     LearnerParams p_;
     double weight_;
     std::size_t delay_samples_;
@@ -115,7 +115,7 @@ private:
     EwStat recent_friction_, recent_flow_;  ///< short window: the shape's operating point
     EwStat level_;                          ///< f̂/shape(Q)
     double recent_weight_;
-    FrictionLaw shape_;                     ///< absolute shape, fixed once chosen
+    FrictionLaw shape_;  ///< absolute shape, fixed once chosen
     std::size_t shape_after_;
     bool shape_chosen_ = false;
     std::size_t holdoff_samples_, holdoff_left_ = 0, steady_samples_ = 0;

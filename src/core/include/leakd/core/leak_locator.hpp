@@ -11,15 +11,15 @@
 namespace leakd::core {
 
 enum class IsolationMethod {
-    exact,       ///< (17) with the autocorrelations of (18)–(19)
-    linearised,  ///< z_L = Z·(−r_out)/(r_in − r_out)
-    sign_free,   ///< z_L = Z·√Φ_out/(√Φ_in + √Φ_out)
+    exact,         ///< (17) with the autocorrelations of (18)–(19)
+    linearised,    ///< z_L = Z·(−r_out)/(r_in − r_out)
+    sign_free,     ///< z_L = Z·√Φ_out/(√Φ_in + √Φ_out)
     steady_state,  ///< the steady-state equations with a friction law (SteadyStateIsolator)
 };
 
 /// Smoothed residual statistics for isolation; updated every sample, evaluated on demand.
 class LeakLocator {
-public:
+  public:
     /// mu: the weight of (19); shifts: autocorrelation shifts averaged in (18) (0 = r² only).
     LeakLocator(double length_m, double mu, int shifts)
         : length_m_(length_m),
@@ -54,7 +54,7 @@ public:
             const std::size_t i = (head_ + tau) % m1;
             const double pin = tau < filled_ ? r_in * hist_in_[i] : 0.0;
             const double pout = tau < filled_ ? r_out * hist_out_[i] : 0.0;
-            phi_in_[tau] = mu_ * phi_in_[tau] + w * pin;     // (19)
+            phi_in_[tau] = mu_ * phi_in_[tau] + w * pin;  // (19)
             phi_out_[tau] = mu_ * phi_out_[tau] + w * pout;
         }
     }
@@ -91,10 +91,11 @@ public:
         return nan;
     }
 
-private:
+  private:
     static double mean(const std::vector<double>& v) {
         double s = 0.0;
-        for (double x : v) s += x;
+        for (double x : v)
+            s += x;
         return s / static_cast<double>(v.size());
     }
 

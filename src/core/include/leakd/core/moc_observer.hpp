@@ -19,7 +19,7 @@ struct FrictionRegressors {
 };
 
 class MocObserver {
-public:
+  public:
     explicit MocObserver(const DerivedPipe& pipe);
 
     /// Sets the state to the Darcy–Weisbach steady state for the given end heads: the same flow
@@ -52,7 +52,7 @@ public:
     /// Overwrites the state (tests, and the state-space cross-check of (35)).
     void set_state(std::span<const double> flows, std::span<const double> heads);
 
-private:
+  private:
     template <class FrictionAt>
     void advance(double h_in, double h_out, const FrictionAt& friction_at);
 

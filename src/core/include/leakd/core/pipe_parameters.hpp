@@ -10,13 +10,13 @@ namespace leakd::core {
 
 /// The pipe as configured: every value in SI units.
 struct PipeParameters {
-    double length_m = 0.0;                 ///< Z, the equivalent straight length between the sensors
-    double diameter_m = 0.0;               ///< D, inner diameter
-    double wall_thickness_m = 0.0;         ///< e
-    double wall_modulus_pa = 0.0;          ///< E
-    double density_kgm3 = 0.0;             ///< ρ
-    double bulk_modulus_pa = 0.0;          ///< K of the fluid
-    double gravity_ms2 = 0.0;              ///< g
+    double length_m = 0.0;          ///< Z, the equivalent straight length between the sensors
+    double diameter_m = 0.0;        ///< D, inner diameter
+    double wall_thickness_m = 0.0;  ///< e
+    double wall_modulus_pa = 0.0;   ///< E
+    double density_kgm3 = 0.0;      ///< ρ
+    double bulk_modulus_pa = 0.0;   ///< K of the fluid
+    double gravity_ms2 = 0.0;       ///< g
     double kinematic_viscosity_m2s = 0.0;  ///< ν (for the Reynolds number)
     std::optional<double> wave_speed_ms;   ///< b; when absent it is computed with (3)
 };
@@ -28,12 +28,12 @@ struct DerivedPipe {
     double area_m2 = 0.0;        ///< A = πD²/4
     double wave_speed_ms = 0.0;  ///< b
     bool wave_speed_computed = false;
-    int reaches = 0;                    ///< N
-    double reach_length_m = 0.0;        ///< Δz = Z/N
-    double model_dt_s = 0.0;            ///< Δt = Z/(N·b), eq. (30): the model's own time step
-    double sample_period_s = 0.0;       ///< the configured sampling period
-    double courant = 0.0;               ///< b·(sample period)/Δz, eq. (4)
-    double ca = 0.0;                    ///< Ca = gA/b
+    int reaches = 0;               ///< N
+    double reach_length_m = 0.0;   ///< Δz = Z/N
+    double model_dt_s = 0.0;       ///< Δt = Z/(N·b), eq. (30): the model's own time step
+    double sample_period_s = 0.0;  ///< the configured sampling period
+    double courant = 0.0;          ///< b·(sample period)/Δz, eq. (4)
+    double ca = 0.0;               ///< Ca = gA/b
     double gravity_ms2 = 0.0;
     double kinematic_viscosity_m2s = 0.0;
     /// Δt/(2DA): multiplied by f it gives RΔt of (5)–(6), R = f/(2DA).
@@ -43,13 +43,13 @@ struct DerivedPipe {
 /// A parameter that cannot describe a real pipe or a consistent discretisation.
 /// `key` is the configuration key at fault (dotted path, e.g. "detector.sample_period_s").
 class ParameterError : public std::invalid_argument {
-public:
+  public:
     ParameterError(std::string key, const std::string& message)
         : std::invalid_argument(key + ": " + message), key_(std::move(key)), message_(message) {}
     [[nodiscard]] const std::string& key() const { return key_; }
     [[nodiscard]] const std::string& message() const { return message_; }
 
-private:
+  private:
     std::string key_;
     std::string message_;
 };

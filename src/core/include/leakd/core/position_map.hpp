@@ -16,13 +16,14 @@ struct PositionPair {
 };
 
 class PositionMap {
-public:
+  public:
     PositionMap() = default;
     /// Pairs must be strictly increasing in both coordinates; at least two are needed
     /// (typically the two sensors). An empty list maps a position to itself.
     explicit PositionMap(std::vector<PositionPair> pairs) : pairs_(std::move(pairs)) {
         if (pairs_.size() == 1)
-            throw std::invalid_argument("the position map needs at least two (real, equivalent) pairs");
+            throw std::invalid_argument(
+                "the position map needs at least two (real, equivalent) pairs");
         for (std::size_t i = 1; i < pairs_.size(); ++i) {
             if (!(pairs_[i].real_m > pairs_[i - 1].real_m) ||
                 !(pairs_[i].equivalent_m > pairs_[i - 1].equivalent_m)) {
@@ -41,12 +42,13 @@ public:
     }
     [[nodiscard]] const std::vector<PositionPair>& pairs() const { return pairs_; }
 
-private:
+  private:
     [[nodiscard]] double map(double x, double PositionPair::*from, double PositionPair::*to) const {
         if (std::isnan(x)) return std::numeric_limits<double>::quiet_NaN();
         if (pairs_.empty()) return x;
         std::size_t i = 1;
-        while (i + 1 < pairs_.size() && x > pairs_[i].*from) ++i;
+        while (i + 1 < pairs_.size() && x > pairs_[i].*from)
+            ++i;
         const PositionPair& a = pairs_[i - 1];
         const PositionPair& b = pairs_[i];
         return a.*to + (x - a.*from) * (b.*to - a.*to) / (b.*from - a.*from);

@@ -9,7 +9,7 @@
 namespace leakd::core {
 
 class RunningWindow {
-public:
+  public:
     explicit RunningWindow(std::size_t capacity = 1) : values_(capacity == 0 ? 1 : capacity, 0.0) {}
 
     void push(double v) {
@@ -56,7 +56,7 @@ public:
         return values_[(start + i) % values_.size()];
     }
 
-private:
+  private:
     void resum() {
         sum_ = sum_sq_ = 0.0;
         for (std::size_t i = 0; i < count_; ++i) {

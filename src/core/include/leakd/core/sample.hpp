@@ -41,10 +41,14 @@ struct Sample {
 
     [[nodiscard]] double value(Channel c) const {
         switch (c) {
-            case Channel::q_in: return q_in_m3s;
-            case Channel::q_out: return q_out_m3s;
-            case Channel::h_in: return h_in_m;
-            case Channel::h_out: return h_out_m;
+            case Channel::q_in:
+                return q_in_m3s;
+            case Channel::q_out:
+                return q_out_m3s;
+            case Channel::h_in:
+                return h_in_m;
+            case Channel::h_out:
+                return h_out_m;
         }
         return 0.0;
     }

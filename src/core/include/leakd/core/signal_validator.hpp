@@ -13,15 +13,15 @@
 namespace leakd::core {
 
 struct SignalCheckParams {
-    double min = -INFINITY;     ///< plausible range (engineering units)
+    double min = -INFINITY;  ///< plausible range (engineering units)
     double max = INFINITY;
-    double max_step = 0.0;      ///< largest plausible change between two samples; 0 = off
-    int spike_samples = 0;      ///< a jump that persists this long is a new level, not a spike
-    int stuck_samples = 0;      ///< identical values for this many samples = stuck; 0 = off
+    double max_step = 0.0;  ///< largest plausible change between two samples; 0 = off
+    int spike_samples = 0;  ///< a jump that persists this long is a new level, not a spike
+    int stuck_samples = 0;  ///< identical values for this many samples = stuck; 0 = off
 };
 
 class SignalValidator {
-public:
+  public:
     explicit SignalValidator(const SignalCheckParams& p = {}) : p_(p) {}
 
     /// Classifies one value. `incoming` is what the HAL said; it wins when not ok.
@@ -54,7 +54,7 @@ public:
         repeats_ = jump_samples_ = 0;
     }
 
-private:
+  private:
     SignalCheckParams p_;
     double last_raw_ = 0.0;
     double last_good_ = 0.0;

@@ -17,8 +17,8 @@
 namespace leakd::core {
 
 struct SteadyIsolatorParams {
-    double length_m = 0.0;        ///< Z
-    double k_s2_m5 = 0.0;         ///< K = 1/(2gDA²)
+    double length_m = 0.0;  ///< Z
+    double k_s2_m5 = 0.0;   ///< K = 1/(2gDA²)
     double sample_period_s = 0.118;
     double max_head_rate_ms = 0.02;  ///< a faster change of a filtered head is a transient
     double holdoff_s = 15.0;         ///< samples this long after a transient are skipped
@@ -26,7 +26,7 @@ struct SteadyIsolatorParams {
 };
 
 class SteadyStateIsolator {
-public:
+  public:
     explicit SteadyStateIsolator(const SteadyIsolatorParams& p);
 
     /// Starts a new estimate with the friction law frozen at the alarm, the learnt differential
@@ -51,7 +51,7 @@ public:
     /// Samples in the current steady segment.
     [[nodiscard]] std::size_t segment_samples() const { return seg_n_; }
 
-private:
+  private:
     SteadyIsolatorParams p_;
     FrictionLaw law_;
     double offset_ = 0.0;

@@ -11,7 +11,7 @@
 namespace leakd::sim {
 
 class EventLog {
-public:
+  public:
     /// An empty path: events are dropped. Throws std::runtime_error when the file cannot be
     /// written.
     explicit EventLog(const std::string& path);
@@ -20,7 +20,7 @@ public:
     void add(const core::Estimate& e);
     [[nodiscard]] std::uint64_t written() const { return seq_; }
 
-private:
+  private:
     void write(const std::string& line);
     std::ofstream out_;
     std::string path_;

@@ -15,7 +15,7 @@
 namespace leakd::sim {
 
 class OfflineLoop {
-public:
+  public:
     enum class Result { ok, exhausted, bad_input };
 
     /// Configures and activates `daq` (throws hal::DaqError, core::ParameterError).
@@ -38,7 +38,7 @@ public:
     [[nodiscard]] hal::Daq& daq() { return daq_; }
     [[nodiscard]] long cycles() const { return cycles_; }
 
-private:
+  private:
     const common::Config& config_;
     hal::Daq& daq_;
     core::Engine engine_;

@@ -11,7 +11,7 @@
 namespace leakd::sim {
 
 class RecordingFile {
-public:
+  public:
     /// An empty path records nothing. Throws std::runtime_error when it cannot be written.
     RecordingFile(const std::string& path, std::vector<std::string> valves);
     void add(const hal::ConvertedInput& in, const core::Estimate& e,
@@ -19,7 +19,7 @@ public:
     /// Flushes; throws when the data could not be written (a full disk).
     void close();
 
-private:
+  private:
     std::string path_;
     common::RecordingFormat format_;
     std::ofstream out_;

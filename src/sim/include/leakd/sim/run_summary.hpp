@@ -21,7 +21,7 @@ struct LeakTruthSummary {
 
 struct RunSummary {
     std::vector<double> alarm_times_s;
-    std::optional<double> position_m;       ///< window mean, when a leak was isolated
+    std::optional<double> position_m;  ///< window mean, when a leak was isolated
     std::optional<double> position_std_m;
     std::optional<double> position_real_m;
     std::optional<double> leak_flow_m3s;
@@ -39,8 +39,8 @@ struct RunSummary {
     std::optional<double> leak_flow_error_pct;
 
     // extensions (docs/leaksim.md)
-    std::optional<double> phi_min;           ///< lowest Φ while MONITORING
-    std::vector<std::string> faults;         ///< "t_s channel kind" of each fault begin
+    std::optional<double> phi_min;    ///< lowest Φ while MONITORING
+    std::vector<std::string> faults;  ///< "t_s channel kind" of each fault begin
 
     [[nodiscard]] std::optional<double> first_alarm_s() const {
         if (alarm_times_s.empty()) return std::nullopt;
@@ -50,12 +50,12 @@ struct RunSummary {
 
 /// Collects the summary from the engine's estimates, one call per sample.
 class SummaryCollector {
-public:
+  public:
     void add(const core::Estimate& e);
     /// Final values from the last estimate.
     [[nodiscard]] RunSummary finish(double wall_s) const;
 
-private:
+  private:
     RunSummary s_;
     core::Estimate last_{};
     bool any_ = false;

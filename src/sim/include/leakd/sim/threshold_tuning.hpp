@@ -17,7 +17,7 @@ struct TuningOptions {
 };
 
 class ThresholdTuner {
-public:
+  public:
     /// Φ of samples in MONITORING only (start-up and faults are left out).
     void add(const core::Estimate& e);
 
@@ -32,7 +32,7 @@ public:
     [[nodiscard]] std::string snippet(const TuningOptions& o, const std::string& source,
                                       double current_threshold) const;
 
-private:
+  private:
     std::vector<double> phi_;
 };
 
