@@ -125,7 +125,7 @@ void ComediDaq::configure() {
     if (!dev_) throw DaqError("comedi: cannot open " + path + ": " + comedi_error());
     // From here, a failure closes the device again.
     struct Closer {
-        ComediDaq* d;
+        ComediDaq* d = nullptr;
         bool armed = true;
         ~Closer() {
             if (armed) d->close();

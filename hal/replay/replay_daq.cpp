@@ -4,6 +4,31 @@
 #include <exception>
 
 namespace leakd::hal {
+namespace {
+
+/// What the replayed sample carries of a recorded status. The HAL's own verdicts (NAMUR, a
+/// failed read, a value that was not finite) cannot be seen again in the recorded value, which
+/// is the last good one for a failed read: they are replayed as they were. The engine's verdicts
+/// (stuck, spike, out of range) come again from the values, which are recorded exactly, and
+/// replaying them as inputs would reset the checks' state where the live run did not.
+core::ChannelStatus replayed(core::ChannelStatus recorded) noexcept {
+    switch (recorded) {
+        case core::ChannelStatus::saturated:
+        case core::ChannelStatus::open_loop:
+        case core::ChannelStatus::short_circuit:
+        case core::ChannelStatus::daq_error:
+        case core::ChannelStatus::not_finite:
+            return recorded;
+        case core::ChannelStatus::ok:
+        case core::ChannelStatus::stuck:
+        case core::ChannelStatus::spike:
+        case core::ChannelStatus::out_of_range:
+            break;
+    }
+    return core::ChannelStatus::ok;
+}
+
+}  // namespace
 
 ReplayDaq::ReplayDaq(std::string path, double sample_period_s)
     : path_(std::move(path)), expected_period_s_(sample_period_s) {}
@@ -60,6 +85,8 @@ IoResult ReplayDaq::read(InputFrame& in) noexcept {
     in.engineering = true;
     in.t_s = next_.t_s;
     in.values = {next_.q_in_m3s, next_.q_out_m3s, next_.h_in_m, next_.h_out_m};
+    for (std::size_t i = 0; i < input_count; ++i)
+        in.status[i] = replayed(next_.status[i]);
     in.counts = {};
     in.volts = {};
     advance();

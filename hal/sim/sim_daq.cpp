@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <ctime>
 
 #include "leakd/hal/valve_outputs.hpp"
 
@@ -56,6 +57,13 @@ bool SimDaq::error_at(std::uint64_t c) const noexcept {
     return (c - from) % n >= n - static_cast<std::uint64_t>(f.error_burst);
 }
 
+bool SimDaq::slow_at(std::uint64_t c) const noexcept {
+    const auto& f = daq_.sim;
+    if (f.slow_from_cycle < 0 || !(f.slow_read_s > 0.0)) return false;
+    const auto from = static_cast<std::uint64_t>(f.slow_from_cycle);
+    return c >= from && c < from + static_cast<std::uint64_t>(f.slow_cycles);
+}
+
 void SimDaq::activate(const OutputFrame& safe) {
     if (!plant_) throw DaqError("sim: activate() before configure()");
     const IoResult r = write(safe);
@@ -78,6 +86,14 @@ IoResult SimDaq::read(InputFrame& in) noexcept {
     // The world runs on whatever the board does: one sample period per cycle.
     const std::uint64_t c = cycle_++;
     if (c > 0) plant_->advance(dt_);
+    if (slow_at(c)) {
+        // A transfer that takes too long: the cycle overruns its period (relative sleep, as a
+        // slow board would hold the read).
+        const auto ns = static_cast<std::int64_t>(daq_.sim.slow_read_s * 1e9);
+        timespec ts{static_cast<time_t>(ns / 1'000'000'000), static_cast<long>(ns % 1'000'000'000)};
+        while (clock_nanosleep(CLOCK_MONOTONIC, 0, &ts, &ts) == EINTR) {
+        }
+    }
     if (lost_at(c)) lost_ = true;
     if (lost_) {
         ++counters_.read_failures;
@@ -119,6 +135,15 @@ IoResult SimDaq::write(const OutputFrame& out) noexcept {
     return {};
 }
 
+void SimDaq::cycles_unread(std::uint64_t cycles) noexcept {
+    if (!plant_) return;
+    for (std::uint64_t i = 0; i < cycles; ++i) {
+        const std::uint64_t c = cycle_++;
+        if (c > 0) plant_->advance(dt_);
+        if (lost_at(c)) lost_ = true;
+    }
+}
+
 bool SimDaq::reopen() {
     if (!plant_) {
         configure();
@@ -126,7 +151,8 @@ bool SimDaq::reopen() {
     }
     if (lost_at(cycle_)) {
         error_.set("sim: the device is still gone (until cycle %lld, now %llu)",
-                   static_cast<long long>(daq_.sim.lost_at_cycle + daq_.sim.lost_for_cycles),
+                   static_cast<long long>(daq_.sim.lost_at_cycle) +
+                       static_cast<long long>(daq_.sim.lost_for_cycles),
                    static_cast<unsigned long long>(cycle_));
         return false;
     }

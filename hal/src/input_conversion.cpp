@@ -60,8 +60,9 @@ void InputConversion::convert(const InputFrame& in, double t_s,
             const double v = in.values[i];
             store(out.sample, i, v);
             out.ma[i] = nan;
-            out.sample.status[i] =
-                std::isfinite(v) ? core::ChannelStatus::ok : core::ChannelStatus::not_finite;
+            out.sample.status[i] = in.status[i] != core::ChannelStatus::ok ? in.status[i]
+                                   : std::isfinite(v)                     ? core::ChannelStatus::ok
+                                                      : core::ChannelStatus::not_finite;
             continue;
         }
         const double ma = volts_to_ma(c, in.volts[i]);

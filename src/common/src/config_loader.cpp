@@ -7,7 +7,8 @@ namespace leakd::common {
 namespace {
 
 /// Reports an error at a dotted key path ("detector.sample_period_s"), as deep as it exists.
-[[noreturn]] void fail_at_path(YamlMap root, const std::string& path, const std::string& message) {
+[[noreturn]] void fail_at_path(const YamlMap& root, const std::string& path,
+                               const std::string& message) {
     YamlMap m = root;
     std::string rest = path;
     for (std::size_t dot = rest.find('.'); dot != std::string::npos; dot = rest.find('.')) {

@@ -84,8 +84,9 @@ DaemonConfig load_daemon_section(std::optional<YamlMap> section) {
             c->integer("max_line_bytes", d.clients.max_line_bytes, 256, 64LL * 1024 * 1024);
         d.clients.queue_messages =
             static_cast<int>(c->integer("queue_messages", d.clients.queue_messages, 4, 10000000));
-        d.clients.socket_buffer_bytes = static_cast<int>(
-            c->integer("socket_buffer_bytes", d.clients.socket_buffer_bytes, 0, 64 * 1024 * 1024));
+        d.clients.socket_buffer_bytes =
+            static_cast<int>(c->integer("socket_buffer_bytes", d.clients.socket_buffer_bytes, 0,
+                                        std::int64_t{64} * 1024 * 1024));
         c->finish();
     }
     d.estimate_decimation =

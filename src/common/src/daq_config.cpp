@@ -176,6 +176,10 @@ void load_sim(YamlMap m, DaqSimConfig& s, const std::string& file) {
         s.errors_from_cycle = f->integer("errors_from_cycle", 0, 0, max_count);
         s.lost_at_cycle = f->integer("lost_at_cycle", -1, -1, max_count);
         s.lost_for_cycles = f->integer("lost_for_cycles", 0, 0, max_count);
+        s.slow_from_cycle = f->integer("slow_from_cycle", -1, -1, max_count);
+        s.slow_cycles = f->integer("slow_cycles", 0, 0, max_count);
+        // At most 10 s a read: longer would be the watchdog's business, not a slow cycle.
+        s.slow_read_s = f->number("slow_read_s", 0.0, Range::closed(0.0, 10.0));
         f->finish();
     }
     m.finish();
@@ -293,7 +297,7 @@ DaqConfig load_daq_section(std::optional<YamlMap> section, const std::vector<Val
     }
 
     if (m.has("outputs")) {
-        for (YamlMap o : m.list("outputs"))
+        for (const YamlMap& o : m.list("outputs"))
             d.outputs.push_back(load_output(o, d, valves, d.outputs));
     } else {
         m.ignore("outputs");

@@ -44,7 +44,7 @@ void load_pipe_section(YamlMap pipe, core::EngineConfig& engine) {
     pipe.finish();
 }
 
-std::vector<ValveConfig> load_valves_section(std::vector<YamlMap> valves,
+std::vector<ValveConfig> load_valves_section(const std::vector<YamlMap>& valves,
                                              const core::PositionMap& map) {
     std::vector<ValveConfig> out;
     for (YamlMap v : valves) {

@@ -57,7 +57,12 @@ TopicMask read_topics(const json& obj, const char* key, TopicMask fallback) {
                 if (!names.empty()) names += ", ";
                 names += n;
             }
-            throw BadRequest{"unknown topic '" + name + "' (topics: " + names + ", all)"};
+            std::string message = "unknown topic '";
+            message += name;
+            message += "' (topics: ";
+            message += names;
+            message += ", all)";
+            throw BadRequest{message};
         }
         mask |= bit(*topic);
     }

@@ -32,6 +32,25 @@ std::string num(double v) {
     return s.str();
 }
 
+/// The column read as `id`: the required ones, then the status columns.
+const char* column_name(std::size_t id) {
+    return id < RecordingReader::required.size()
+               ? RecordingReader::required[id]
+               : RecordingReader::status_columns[id - RecordingReader::required.size()];
+}
+
+/// A status as core::status_name writes it; false for anything else.
+bool parse_status(std::string_view cell, core::ChannelStatus& out) {
+    for (std::uint8_t i = 0; i <= static_cast<std::uint8_t>(core::ChannelStatus::not_finite); ++i) {
+        const auto s = static_cast<core::ChannelStatus>(i);
+        if (cell == core::status_name(s)) {
+            out = s;
+            return true;
+        }
+    }
+    return false;
+}
+
 double& slot(RecordingRow& r, std::size_t i) {
     switch (i) {
         case 0:
@@ -64,20 +83,20 @@ RecordingReader::RecordingReader(const std::string& path, double expected_period
              "h_out_m is expected");
     std::string_view header(buf_.data(), len_);
     if (header.starts_with("\xEF\xBB\xBF")) header.remove_prefix(3);  // a UTF-8 byte-order mark
-    std::array<bool, required.size()> found{};
+    std::array<bool, max_wanted> found{};
     std::size_t col = 0;
     for (std::size_t start = 0;; ++col) {
         const std::size_t comma = header.find(',', start);
         const std::string_view name = trim(header.substr(
             start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
-        for (std::size_t r = 0; r < required.size(); ++r) {
-            if (name != required[r]) continue;
-            if (found[r])
-                fail(
-                    line_, col + 1, required[r],
-                    "the column appears twice (also column " + std::to_string(index_[r] + 1) + ")");
-            found[r] = true;
-            index_[r] = col;
+        for (std::size_t id = 0; id < max_wanted; ++id) {
+            if (name != column_name(id)) continue;
+            if (found[id])
+                fail(line_, col + 1, column_name(id),
+                     "the column appears twice (also column " + std::to_string(index_[id] + 1) +
+                         ")");
+            found[id] = true;
+            index_[id] = col;
         }
         if (comma == std::string_view::npos) break;
         start = comma + 1;
@@ -90,9 +109,10 @@ RecordingReader::RecordingReader(const std::string& path, double expected_period
                      "' is missing from the header (required: t_s,q_in_m3s,q_out_m3s,h_in_m,"
                      "h_out_m, in any order)");
     }
-    for (std::size_t r = 0; r < required.size(); ++r)
-        order_[r] = r;
-    std::sort(order_.begin(), order_.end(),
+    wanted_ = 0;
+    for (std::size_t id = 0; id < max_wanted; ++id)
+        if (found[id]) order_[wanted_++] = id;
+    std::sort(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(wanted_),
               [&](std::size_t a, std::size_t b) { return index_[a] < index_[b]; });
 
     // The period from the first rows, before any row is delivered.
@@ -123,6 +143,7 @@ bool RecordingReader::read_line() {
         if (!in_.getline(buf_.data(), static_cast<std::streamsize>(buf_.size()))) {
             if (in_.eof() && in_.gcount() > 0) {
                 // A last line without a newline.
+                unterminated_ = true;
             } else if (in_.eof()) {
                 return false;
             } else if (in_.bad()) {
@@ -144,33 +165,59 @@ bool RecordingReader::read_line() {
 
 bool RecordingReader::parse_row(RecordingRow& row) {
     if (!read_line()) return false;
+    if (!unterminated_) {
+        parse_cells(row);
+        return true;
+    }
+    // The last line, without its newline: complete, it is a row like any other; cut short by
+    // a crash in the middle of a write, it is no row at all (the rows before it are intact).
+    try {
+        parse_cells(row);
+    } catch (const RecordingError&) {
+        truncated_line_ = line_;
+        return false;
+    }
+    return true;
+}
+
+void RecordingReader::parse_cells(RecordingRow& row) {
     const std::string_view text(buf_.data(), len_);
     row.line = line_;
+    row.status = {};
     std::size_t col = 0, start = 0, k = 0;
-    while (k < order_.size()) {
+    while (k < wanted_) {
         const std::size_t comma = text.find(',', start);
         const std::size_t want = index_[order_[k]];
         if (col == want) {
             const std::string_view cell = trim(text.substr(
                 start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
-            const char* name = required[order_[k]];
-            double v = 0.0;
-            const auto [ptr, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), v);
-            if (cell.empty()) fail(line_, col + 1, name, "the cell is empty; a number is expected");
-            if (ec != std::errc() || ptr != cell.data() + cell.size())
-                fail(line_, col + 1, name, shown(cell) + " is not a number");
-            if (std::isnan(v)) fail(line_, col + 1, name, "the value is NaN");
-            if (!std::isfinite(v)) fail(line_, col + 1, name, shown(cell) + " is not finite");
-            slot(row, order_[k]) = v;
+            const char* name = column_name(order_[k]);
+            if (order_[k] >= required.size()) {
+                if (!parse_status(cell, row.status[order_[k] - required.size()]))
+                    fail(line_, col + 1, name,
+                         shown(cell) +
+                             " is not a channel status (ok, saturated, open_loop, short, "
+                             "daq_error, stuck, spike, out_of_range, not_finite)");
+            } else {
+                double v = 0.0;
+                const auto [ptr, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), v);
+                if (cell.empty())
+                    fail(line_, col + 1, name, "the cell is empty; a number is expected");
+                if (ec != std::errc() || ptr != cell.data() + cell.size())
+                    fail(line_, col + 1, name, shown(cell) + " is not a number");
+                if (std::isnan(v)) fail(line_, col + 1, name, "the value is NaN");
+                if (!std::isfinite(v)) fail(line_, col + 1, name, shown(cell) + " is not finite");
+                slot(row, order_[k]) = v;
+            }
             ++k;
         }
-        if (k == order_.size()) break;
+        if (k == wanted_) break;
         if (comma == std::string_view::npos) {
             const std::size_t missing = index_[order_[k]];
-            fail(line_, missing + 1, required[order_[k]],
+            fail(line_, missing + 1, column_name(order_[k]),
                  "the row ends after " + std::to_string(col + 1) + " of " +
                      std::to_string(columns_) + " cells: column " + std::to_string(missing + 1) +
-                     " (" + required[order_[k]] + ") is missing");
+                     " (" + column_name(order_[k]) + ") is missing");
         }
         start = comma + 1;
         ++col;
@@ -181,7 +228,6 @@ bool RecordingReader::parse_row(RecordingRow& row) {
                  " s): time must be strictly increasing");
     last_t_ = row.t_s;
     have_last_ = true;
-    return true;
 }
 
 bool RecordingReader::next(RecordingRow& row) {

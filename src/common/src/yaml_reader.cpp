@@ -85,7 +85,11 @@ YamlMap YamlMap::load_file(const std::string& path, const std::vector<std::strin
     for (const std::string& o : overrides) {
         const auto eq = o.find('=');
         const std::string key = o.substr(0, eq);
-        const SourceLocation where{path + " (--set " + o + ")", 0, 0};
+        std::string origin = path;
+        origin += " (--set ";
+        origin += o;
+        origin += ")";
+        const SourceLocation where{origin, 0, 0};
         if (eq == std::string::npos || key.empty() || key.front() == '.' || key.back() == '.')
             throw ConfigError(where, key, "an override is written dotted.key=value");
         YAML::Node value;
@@ -126,8 +130,8 @@ YamlMap YamlMap::load_string(const std::string& text, const std::string& name) {
     return from_root(root, name);
 }
 
-YamlMap::YamlMap(YAML::Node node, std::string path, std::shared_ptr<const YamlSource> source)
-    : node_(std::move(node)), path_(std::move(path)), source_(std::move(source)) {
+YamlMap::YamlMap(const YAML::Node& node, std::string path, std::shared_ptr<const YamlSource> source)
+    : node_(node), path_(std::move(path)), source_(std::move(source)) {
     // yaml-cpp keeps duplicate keys; a second value would be silently ignored, so refuse it.
     std::set<std::string> seen;
     for (const auto& kv : node_) {

@@ -7,6 +7,7 @@
 #include <poll.h>
 #include <sys/socket.h>
 #include <sys/un.h>
+#include <system_error>
 #include <unistd.h>
 
 namespace leakd::ctl {
@@ -32,7 +33,8 @@ Connection::Connection(const std::string& socket_path, double timeout_s) : path_
         throw Unreachable("leakd is not reachable: the socket path " + path_ + " is too long");
     std::memcpy(a.sun_path, path_.c_str(), path_.size() + 1);
     fd_ = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
-    if (fd_ < 0) throw Unreachable(std::string("socket(): ") + std::strerror(errno));
+    if (fd_ < 0)
+        throw Unreachable(std::string("socket(): ") + std::system_category().message(errno));
     if (::connect(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) {
         const int e = errno;
         ::close(fd_);
@@ -41,7 +43,7 @@ Connection::Connection(const std::string& socket_path, double timeout_s) : path_
         if (e == ENOENT || e == ECONNREFUSED) hint = " (is leakd running?)";
         if (e == EACCES) hint = " (permission: are you in the socket's group?)";
         throw Unreachable("leakd is not running or not reachable at " + path_ + ": " +
-                          std::strerror(e) + hint);
+                          std::system_category().message(e) + hint);
     }
     const auto h = next(timeout_s);
     if (!h)
@@ -66,7 +68,7 @@ void Connection::send(const std::string& line) {
         if (n < 0) {
             if (errno == EINTR) continue;
             throw Unreachable("leakd at " + path_ +
-                              " closed the connection: " + std::strerror(errno));
+                              " closed the connection: " + std::system_category().message(errno));
         }
         done += static_cast<std::size_t>(n);
     }
@@ -92,7 +94,7 @@ std::optional<protocol::json> Connection::next(double timeout_s) {
         const int rc = ::poll(&p, 1, wait_ms);
         if (rc < 0) {
             if (errno == EINTR) continue;
-            throw Unreachable(std::string("poll: ") + std::strerror(errno));
+            throw Unreachable(std::string("poll: ") + std::system_category().message(errno));
         }
         if (rc == 0) continue;  // the deadline check above ends it
         char buf[65536];

@@ -139,7 +139,7 @@ int do_simple(Connection& c, const protocol::Command& cmd, const char* done, dou
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int leakctl_main(int argc, char** argv) {
     CLI::App app{"leakctl: talk to leakd (status, live watch, valve tests, alarm ack/rearm)"};
     app.require_subcommand(1);
     std::string socket;
@@ -218,4 +218,17 @@ int main(int argc, char** argv) {
         return 3;
     }
     return 2;
+}
+
+int main(int argc, char** argv) {
+    // Errors are reported inside with their exit codes; this keeps an unexpected one from
+    // ending the process without a message.
+    try {
+        return leakctl_main(argc, argv);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "leakctl: %s\n", e.what());
+    } catch (...) {
+        std::fprintf(stderr, "leakctl: unexpected error\n");
+    }
+    return 1;
 }

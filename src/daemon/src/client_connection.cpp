@@ -19,7 +19,7 @@ ClientConnection::~ClientConnection() {
 ClientConnection::ReadStatus ClientConnection::read_available(std::size_t budget,
                                                               std::vector<std::string>& lines,
                                                               std::vector<std::size_t>& overlong) {
-    std::array<char, 16384> buf;
+    std::array<char, 16384> buf;  // NOLINT(cppcoreguidelines-pro-type-member-init): read() fills it
     std::size_t got = 0;
     while (got < budget) {
         const ssize_t n = ::recv(fd_, buf.data(), buf.size(), MSG_DONTWAIT);

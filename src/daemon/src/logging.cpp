@@ -1,5 +1,6 @@
 #include "leakd/daemon/logging.hpp"
 
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <sys/stat.h>
@@ -49,8 +50,14 @@ std::vector<LogLine> LogTap::take() {
 bool stderr_is_journal() {
     const char* js = std::getenv("JOURNAL_STREAM");
     if (!js) return false;
-    unsigned long long dev = 0, ino = 0;
-    if (std::sscanf(js, "%llu:%llu", &dev, &ino) != 2) return false;
+    // JOURNAL_STREAM is "device:inode" (systemd.exec(5)).
+    char* end = nullptr;
+    errno = 0;
+    const unsigned long long dev = std::strtoull(js, &end, 10);
+    if (errno != 0 || end == js || *end != ':') return false;
+    const char* rest = end + 1;
+    const unsigned long long ino = std::strtoull(rest, &end, 10);
+    if (errno != 0 || end == rest || *end != '\0') return false;
     struct stat st {};
     if (fstat(2, &st) != 0) return false;
     return static_cast<unsigned long long>(st.st_dev) == dev &&

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <sys/stat.h>
+#include <system_error>
 #include <unistd.h>
 
 #include "leakd/core/sample.hpp"
@@ -85,7 +86,8 @@ void Recorder::open_file() {
             break;
         }
         if (errno != EEXIST) {
-            error_ = "recording " + p + " cannot be created: " + std::strerror(errno);
+            error_ =
+                "recording " + p + " cannot be created: " + std::system_category().message(errno);
             return;
         }
     }
@@ -164,7 +166,8 @@ void Recorder::flush() {
         const ssize_t n = ::write(fd_, buffer_.data() + done, buffer_.size() - done);
         if (n < 0) {
             if (errno == EINTR) continue;
-            error_ = "recording " + path_ + ": write failed: " + std::strerror(errno);
+            error_ =
+                "recording " + path_ + ": write failed: " + std::system_category().message(errno);
             break;
         }
         done += static_cast<std::size_t>(n);

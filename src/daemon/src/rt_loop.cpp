@@ -107,6 +107,7 @@ void RtLoop::read_inputs(Snapshot& s) noexcept {
     if (parked_.load(std::memory_order_acquire)) {
         hal::InputConversion::mark_failed(s.t_s, converted_);
         s.read_status = hal::IoStatus::device_lost;
+        unread_.fetch_add(1, std::memory_order_relaxed);
         return;
     }
     if (safe_ == SafeReason::daq_failures || safe_ == SafeReason::device_lost) {
@@ -203,6 +204,7 @@ void RtLoop::enter_safe(SafeReason why) noexcept {
     if (why == SafeReason::daq_failures || why == SafeReason::device_lost) {
         // Best effort, then hand the device to the supervisor for reopening.
         (void)daq_.write(outputs_.safe());
+        unread_.store(0, std::memory_order_relaxed);
         parked_.store(true, std::memory_order_release);
     }
 }

@@ -7,12 +7,13 @@
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
+#include <system_error>
 
 namespace leakd::daemon {
 
 bool lock_all_memory(std::string& error) {
     if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) return true;
-    error = std::string("mlockall failed: ") + std::strerror(errno) +
+    error = std::string("mlockall failed: ") + std::system_category().message(errno) +
             " (needs CAP_IPC_LOCK or a large enough RLIMIT_MEMLOCK, e.g. LimitMEMLOCK=infinity)";
     return false;
 }
@@ -40,7 +41,8 @@ RtSetup set_up_this_thread(const common::RtConfig& c, bool realtime) {
         if (rc == 0)
             s.affinity = true;
         else
-            s.problems.push_back(std::string("CPU affinity not set: ") + std::strerror(rc));
+            s.problems.push_back(std::string("CPU affinity not set: ") +
+                                 std::system_category().message(rc));
     }
     if (!realtime) return s;
 
@@ -57,7 +59,7 @@ RtSetup set_up_this_thread(const common::RtConfig& c, bool realtime) {
         s.priority = c.priority;
     } else {
         s.problems.push_back(std::string("SCHED_FIFO priority ") + std::to_string(c.priority) +
-                             " refused: " + std::strerror(rc) +
+                             " refused: " + std::system_category().message(rc) +
                              " (needs CAP_SYS_NICE or RLIMIT_RTPRIO, e.g. LimitRTPRIO=99)");
     }
     prefault_stack(static_cast<std::size_t>(c.stack_prefault_bytes));

@@ -10,6 +10,7 @@
 #include <sys/signalfd.h>
 #include <sys/socket.h>
 #include <sys/timerfd.h>
+#include <system_error>
 #include <thread>
 #include <unistd.h>
 
@@ -26,8 +27,8 @@ using protocol::json;
 
 /// Tags in epoll_event.data.u64 for the fixed descriptors; clients use their id (>= 16).
 constexpr std::uint64_t tag_listener = 1, tag_signal = 2, tag_timer = 3, tag_control = 4;
-constexpr std::size_t read_budget = 256 * 1024;  // per client per wake-up: fairness
-constexpr double max_drain_s = 0.005;            // per tick: the socket is served in between
+constexpr std::size_t read_budget = std::size_t{256} * 1024;  // per client per wake-up: fairness
+constexpr double max_drain_s = 0.005;  // per tick: the socket is served in between
 
 std::string fmt_number(double v) {
     char buf[32];
@@ -116,7 +117,8 @@ int Supervisor::run() {
     if (!listener_) open_socket();
     epoll_fd_ = epoll_create1(EPOLL_CLOEXEC);
     if (epoll_fd_ < 0)
-        throw std::runtime_error(std::string("epoll_create1: ") + std::strerror(errno));
+        throw std::runtime_error(std::string("epoll_create1: ") +
+                                 std::system_category().message(errno));
 
     sigset_t mask;
     sigemptyset(&mask);
@@ -124,7 +126,8 @@ int Supervisor::run() {
         sigaddset(&mask, s);
     pthread_sigmask(SIG_BLOCK, &mask, nullptr);
     signal_fd_ = signalfd(-1, &mask, SFD_NONBLOCK | SFD_CLOEXEC);
-    if (signal_fd_ < 0) throw std::runtime_error(std::string("signalfd: ") + std::strerror(errno));
+    if (signal_fd_ < 0)
+        throw std::runtime_error(std::string("signalfd: ") + std::system_category().message(errno));
 
     // The tick: often enough that the snapshot ring never fills (8192 snapshots) and that
     // events leave within a fraction of a period.
@@ -144,7 +147,8 @@ int Supervisor::run() {
         ev.events = EPOLLIN;
         ev.data.u64 = tag;
         if (epoll_ctl(epoll_fd_, EPOLL_CTL_ADD, fd, &ev) != 0)
-            throw std::runtime_error(std::string("epoll_ctl: ") + std::strerror(errno));
+            throw std::runtime_error(std::string("epoll_ctl: ") +
+                                     std::system_category().message(errno));
     };
     add(listener_->fd(), tag_listener);
     add(signal_fd_, tag_signal);
@@ -159,7 +163,7 @@ int Supervisor::run() {
         const int n = epoll_wait(epoll_fd_, ready.data(), static_cast<int>(ready.size()), -1);
         if (n < 0) {
             if (errno == EINTR) continue;
-            spdlog::error("epoll_wait: {}", std::strerror(errno));
+            spdlog::error("epoll_wait: {}", std::system_category().message(errno));
             break;
         }
         for (int i = 0; i < n && !stopping_; ++i) {
@@ -175,8 +179,9 @@ int Supervisor::run() {
                                      si.ssi_pid, config_.path);
                         reload();
                     } else {
-                        spdlog::info("{} from pid {}: stopping",
-                                     strsignal(static_cast<int>(si.ssi_signo)), si.ssi_pid);
+                        // sigabbrev_np, not strsignal: thread-safe ("TERM", "INT").
+                        const char* name = sigabbrev_np(static_cast<int>(si.ssi_signo));
+                        spdlog::info("SIG{} from pid {}: stopping", name ? name : "?", si.ssi_pid);
                         stopping_ = true;
                     }
                 }
@@ -233,8 +238,11 @@ void Supervisor::tick() {
         last_status_s_ = now;
         notifier_.status(systemd_status(have_latest_ ? &latest_ : nullptr, loop_));
     }
-    if (loop_.daq_parked() && now - last_reopen_try_s_ >= 1.0) {
-        last_reopen_try_s_ = now;
+    // Once a second of plant time: once a wall-clock second at the plant's pace, and as often
+    // per cycle with a faster or simulated clock (so that a simulated outage lasts as long in
+    // cycles whatever the clock).
+    if (loop_.daq_parked() && have_latest_ && latest_.t_s - last_reopen_try_s_ >= 1.0) {
+        last_reopen_try_s_ = latest_.t_s;
         reopen_daq();
     }
     if (loop_.finished() && !stopping_) {
@@ -360,7 +368,8 @@ void Supervisor::accept_clients() {
         if (fd < 0) {
             if (errno == EINTR) continue;
             if (errno != EAGAIN && errno != EWOULDBLOCK)
-                spdlog::warn("accept on {}: {}", listener_->path(), std::strerror(errno));
+                spdlog::warn("accept on {}: {}", listener_->path(),
+                             std::system_category().message(errno));
             return;
         }
         auto peer = peer_credentials(fd);
@@ -393,7 +402,7 @@ void Supervisor::accept_clients() {
         ev.events = EPOLLIN | EPOLLRDHUP;
         ev.data.u64 = id;
         if (epoll_ctl(epoll_fd_, EPOLL_CTL_ADD, fd, &ev) != 0) {
-            spdlog::warn("epoll_ctl for a client: {}", std::strerror(errno));
+            spdlog::warn("epoll_ctl for a client: {}", std::system_category().message(errno));
             continue;
         }
         ++clients_served_;
@@ -641,6 +650,7 @@ void Supervisor::reload() {
 }
 
 void Supervisor::reopen_daq() {
+    daq_.cycles_unread(loop_.take_unread_cycles());
     try {
         if (!daq_.reopen()) return;
         daq_.activate(loop_.outputs().safe());

@@ -8,6 +8,7 @@
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
+#include <system_error>
 #include <unistd.h>
 
 #include "leakd/daemon/peer_credentials.hpp"
@@ -16,7 +17,8 @@ namespace leakd::daemon {
 namespace {
 
 [[noreturn]] void fail(const std::string& path, const std::string& what, int err) {
-    throw std::runtime_error("socket " + path + ": " + what + ": " + std::strerror(err));
+    throw std::runtime_error("socket " + path + ": " + what + ": " +
+                             std::system_category().message(err));
 }
 
 sockaddr_un address(const std::string& path) {

@@ -190,7 +190,7 @@ int cmd_plant(const std::string& config_path, const std::string& scenario_path,
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int leaksim_main(int argc, char** argv) {
     CLI::App app{"leaksim: the leakd detector offline, on the simulated plant or a recording"};
     app.require_subcommand(1);
     std::string config, scenario, input, record, events, positions, leaks, markdown;
@@ -287,6 +287,19 @@ int main(int argc, char** argv) {
     } catch (const std::exception& e) {
         std::cerr << "leaksim: " << e.what() << "\n";
         return 2;
+    }
+    return 2;
+}
+
+int main(int argc, char** argv) {
+    // Every error is reported inside; this only keeps an unexpected one from ending the
+    // process without a message.
+    try {
+        return leaksim_main(argc, argv);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "leaksim: %s\n", e.what());
+    } catch (...) {
+        std::fprintf(stderr, "leaksim: unexpected error\n");
     }
     return 2;
 }

@@ -191,6 +191,7 @@ std::vector<CaseResult> run_sweep(const common::Config& config, const plant::Sce
     };
     const int jobs = std::max(1, std::min<int>(options.jobs, static_cast<int>(cases.size())));
     std::vector<std::thread> threads;
+    threads.reserve(static_cast<std::size_t>(jobs));
     for (int j = 0; j < jobs; ++j)
         threads.emplace_back(worker);
     for (auto& t : threads)

@@ -12,6 +12,8 @@
 #include <string>
 #include <string_view>
 
+#include "leakd/core/sample.hpp"
+
 namespace leakd::hal {
 
 /// Inputs are the four measured signals, in leakd::core::Channel order (q_in, q_out, h_in, h_out).
@@ -27,6 +29,9 @@ struct InputFrame {
     /// `values` then holds SI values and counts/volts are not used.
     bool engineering = false;
     std::array<double, input_count> values{};
+    /// Engineering frames only: a channel the recording says had failed (what the HAL had
+    /// set: NAMUR, a failed read); ok means "judge by the value".
+    std::array<core::ChannelStatus, input_count> status{};
     /// The sample's own time when the driver knows it (replay); NaN otherwise.
     double t_s = std::numeric_limits<double>::quiet_NaN();
 };
@@ -92,6 +97,12 @@ class Daq {
     /// Text of the last error (e.g. comedi_strerror), from a buffer the driver owns: readable
     /// from outside the real-time path without allocating in it.
     [[nodiscard]] virtual std::string last_error() const = 0;
+
+    /// Not real-time: while the loop has parked the device (lost, or too many failures) it
+    /// does not read it; before each reopen() the supervisor says how many loop cycles passed
+    /// so. A simulated device lets its world run on by as much (the plant does not stop while
+    /// the board is gone); a real one has nothing to do.
+    virtual void cycles_unread(std::uint64_t cycles) noexcept { (void)cycles; }
 
     /// Replay only: true when the recording has no more samples.
     [[nodiscard]] virtual bool exhausted() const noexcept { return false; }

@@ -3,6 +3,8 @@
 // engineering values (InputFrame::engineering) and the sample's own time; writes are accepted
 // and kept (a recording has no valves). A corrupt row stops the replay with IoStatus::bad_input
 // and a message naming the file, line and column; nothing throws out of read().
+// When the recording has the status columns (leakd's and leaksim's do), a channel the HAL had
+// failed (NAMUR, daq_error, not_finite) is failed in the replayed sample too (docs/recording.md).
 
 #include <memory>
 #include <string>

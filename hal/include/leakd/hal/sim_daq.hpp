@@ -6,9 +6,11 @@
 // the AO volts (quantised by the simulated DAC) back into mA and an opening, and commands the
 // plant's valve, whose actuator then moves over its stroke time.
 //
-// Fault injection (daq.sim.faults): reads that fail every n-th cycle, in bursts, and the
-// device gone for a while (device_lost; reopen() refused until the window has passed). A
-// cycle is one read() call: the plant runs on while the device is failed or gone.
+// Fault injection (daq.sim.faults): reads that fail every n-th cycle, in bursts, the device
+// gone for a while (device_lost; reopen() refused until the window has passed), and slow reads
+// (the read sleeps: an overrun storm). A cycle is one read() call, or one cycle the loop ran
+// without reading a parked device (cycles_unread): the plant runs on while the device is
+// failed or gone.
 
 #include <array>
 #include <cstdint>
@@ -40,6 +42,8 @@ class SimDaq final : public Daq {
     IoResult write(const OutputFrame& out) noexcept override;
     /// False while the injected absence lasts; then true, with the plant as it ran on.
     bool reopen() override;
+    /// The plant runs on by `cycles` sample periods, as if they had been read.
+    void cycles_unread(std::uint64_t cycles) noexcept override;
     [[nodiscard]] std::string last_error() const override { return error_.str(); }
     [[nodiscard]] DaqCounters counters() const noexcept override { return counters_; }
 
@@ -51,6 +55,7 @@ class SimDaq final : public Daq {
   private:
     [[nodiscard]] bool lost_at(std::uint64_t cycle) const noexcept;
     [[nodiscard]] bool error_at(std::uint64_t cycle) const noexcept;
+    [[nodiscard]] bool slow_at(std::uint64_t cycle) const noexcept;
 
     common::DaqConfig daq_;
     plant::PlantConfig plant_config_;

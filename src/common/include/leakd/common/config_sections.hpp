@@ -12,7 +12,7 @@ namespace leakd::common {
 
 void load_pipe_section(YamlMap pipe, core::EngineConfig& engine);
 void load_detector_section(YamlMap detector, core::EngineConfig& engine);
-std::vector<ValveConfig> load_valves_section(std::vector<YamlMap> valves,
+std::vector<ValveConfig> load_valves_section(const std::vector<YamlMap>& valves,
                                              const core::PositionMap& map);
 /// `daq:` (optional: absent gives the simulated board); after the valves, which it refers to.
 DaqConfig load_daq_section(std::optional<YamlMap> daq, const std::vector<ValveConfig>& valves,

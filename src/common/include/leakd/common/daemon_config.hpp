@@ -29,7 +29,8 @@ struct RtConfig {
     bool required = false;    ///< refuse to start without SCHED_FIFO and locked memory
     std::vector<int> cpus;    ///< CPU affinity; empty: any CPU
     bool lock_memory = true;  ///< mlockall(MCL_CURRENT | MCL_FUTURE)
-    std::int64_t stack_prefault_bytes = 256 * 1024;  ///< stack touched before the first cycle
+    std::int64_t stack_prefault_bytes =
+        std::int64_t{256} * 1024;  ///< stack touched before the first cycle
     /// Consecutive missed deadlines after which the outputs go to their safe values.
     int max_consecutive_misses = 5;
     int histogram_bins = 10000;  ///< 1 µs bins of the latency histograms (cyclictest's -h)
@@ -38,8 +39,9 @@ struct RtConfig {
 /// Socket clients.
 struct ClientLimits {
     int max_clients = 128;
-    std::int64_t max_line_bytes = 64 * 1024;  ///< CONTRACTS.md §4: at most 64 KiB per line
-    int queue_messages = 1024;                ///< per-client outgoing queue; beyond: dropped
+    std::int64_t max_line_bytes =
+        std::int64_t{64} * 1024;  ///< CONTRACTS.md §4: at most 64 KiB per line
+    int queue_messages = 1024;    ///< per-client outgoing queue; beyond: dropped
     int socket_buffer_bytes = 0;  ///< SO_SNDBUF of each client's socket; 0: the kernel's default
 };
 

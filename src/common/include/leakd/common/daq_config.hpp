@@ -81,6 +81,12 @@ struct DaqSimConfig {
     // for `lost_for_cycles` cycles (-1 = never).
     std::int64_t lost_at_cycle = -1;
     std::int64_t lost_for_cycles = 0;
+    // An overrun storm: the reads `slow_from_cycle` … + `slow_cycles` − 1 each sleep
+    // `slow_read_s` (wall-clock seconds) before they return, so that the loop overruns its
+    // period on purpose (-1 = never).
+    std::int64_t slow_from_cycle = -1;
+    std::int64_t slow_cycles = 0;
+    double slow_read_s = 0.0;
 };
 
 /// ReplayDaq: a recording (CONTRACTS.md §1) played back.

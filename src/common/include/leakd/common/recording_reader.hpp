@@ -5,7 +5,13 @@
 // 1 %. One row at a time into fixed buffers: a day of samples is never held in memory, and
 // next() allocates nothing.
 //
-// Bad input throws RecordingError (a ConfigError) naming the file, line and column.
+// Extension (docs/recording.md): the optional columns q_in_status … h_out_status, as leakd and
+// leaksim write them, are read too, so that a replay sees a failed channel as failed rather
+// than as the value the recorder held for it.
+//
+// Bad input throws RecordingError (a ConfigError) naming the file, line and column. The one
+// exception is a last line without its newline that does not parse: that is a write cut short
+// (a crash), left out and reported by truncated_tail().
 
 #include <array>
 #include <cstddef>
@@ -14,6 +20,7 @@
 #include <vector>
 
 #include "leakd/common/config_error.hpp"
+#include "leakd/core/sample.hpp"
 
 namespace leakd::common {
 
@@ -31,6 +38,8 @@ struct RecordingRow {
     double q_out_m3s = 0.0;
     double h_in_m = 0.0;
     double h_out_m = 0.0;
+    /// From the status columns when the file has them (all ok otherwise).
+    std::array<core::ChannelStatus, core::channel_count> status{};
 };
 
 class RecordingReader {
@@ -38,6 +47,9 @@ class RecordingReader {
     /// The required columns, in the order of RecordingRow.
     static constexpr std::array<const char*, 5> required = {"t_s", "q_in_m3s", "q_out_m3s",
                                                             "h_in_m", "h_out_m"};
+    /// The optional status columns, in channel order (an extension of CONTRACTS.md §1).
+    static constexpr std::array<const char*, core::channel_count> status_columns = {
+        "q_in_status", "q_out_status", "h_in_status", "h_out_status"};
     /// Rows read ahead at open to measure the period (intervals = lookahead − 1).
     static constexpr std::size_t lookahead = 11;
     /// Longest line accepted (a recording line is well below 4 KiB).
@@ -57,10 +69,16 @@ class RecordingReader {
     [[nodiscard]] const std::string& path() const { return path_; }
     /// Rows delivered so far.
     [[nodiscard]] std::size_t rows() const { return delivered_; }
+    /// The file has at least one of the status columns.
+    [[nodiscard]] bool has_status() const { return wanted_ > required.size(); }
+    /// The last line had no newline and did not parse (a write cut short): it was left out.
+    /// Its line number, 0 when there was none.
+    [[nodiscard]] std::size_t truncated_tail() const { return truncated_line_; }
 
   private:
     bool read_line();
     bool parse_row(RecordingRow& row);
+    void parse_cells(RecordingRow& row);
     [[noreturn]] void fail(std::size_t line, std::size_t column, const std::string& key,
                            const std::string& message) const;
 
@@ -69,9 +87,15 @@ class RecordingReader {
     std::vector<char> buf_;  ///< the current line (max_line), reused
     std::size_t len_ = 0;
     std::size_t line_ = 0;
-    std::size_t columns_ = 0;             ///< cells in the header
-    std::array<std::size_t, 5> index_{};  ///< header position of each required column
-    std::array<std::size_t, 5> order_{};  ///< required columns sorted by position
+    static constexpr std::size_t max_wanted = required.size() + status_columns.size();
+    std::size_t columns_ = 0;  ///< cells in the header
+    /// Header position of each column read, by id: the required ones (0–4), then the status
+    /// columns (5–8; npos when absent).
+    std::array<std::size_t, max_wanted> index_{};
+    std::array<std::size_t, max_wanted> order_{};  ///< the ids read, sorted by position
+    std::size_t wanted_ = required.size();         ///< how many columns are read
+    bool unterminated_ = false;                    ///< the current line has no newline
+    std::size_t truncated_line_ = 0;
     std::array<RecordingRow, lookahead> ahead_{};
     std::size_t ahead_count_ = 0, ahead_next_ = 0;
     double last_t_ = 0.0;

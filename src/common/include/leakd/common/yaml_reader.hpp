@@ -43,7 +43,9 @@ struct YamlSource {
     std::string file;
 };
 
-class YamlMap {
+// yaml-cpp's Node assignment is not noexcept, so neither is this class's implicit move
+// assignment; a YamlMap lives only while a file is read, never on the real-time path.
+class YamlMap {  // NOLINT(bugprone-exception-escape)
   public:
     /// Loads a file. Throws ConfigError for an unreadable file or a YAML syntax error, and
     /// when the document is not a mapping.
@@ -55,7 +57,7 @@ class YamlMap {
     /// Parses text (tests, fuzzing); `name` stands for the file name in messages.
     static YamlMap load_string(const std::string& text, const std::string& name);
 
-    YamlMap(YAML::Node node, std::string path, std::shared_ptr<const YamlSource> source);
+    YamlMap(const YAML::Node& node, std::string path, std::shared_ptr<const YamlSource> source);
 
     [[nodiscard]] bool has(const std::string& key) const;
 

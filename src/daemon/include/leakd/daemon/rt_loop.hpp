@@ -77,6 +77,11 @@ class RtLoop {
         return parked_.load(std::memory_order_acquire);
     }
     void unpark() noexcept { parked_.store(false, std::memory_order_release); }
+    /// The cycles run without reading the parked DAQ since the last call (or since it was
+    /// parked), for Daq::cycles_unread.
+    std::uint64_t take_unread_cycles() noexcept {
+        return unread_.exchange(0, std::memory_order_acq_rel);
+    }
 
     [[nodiscard]] const LatencyHistogram& wake_latency() const noexcept { return wake_hist_; }
     [[nodiscard]] const LatencyHistogram& cycle_time() const noexcept { return cycle_hist_; }
@@ -113,6 +118,7 @@ class RtLoop {
     std::atomic<bool> abandoned_{false};
     std::atomic<bool> finished_{false};
     std::atomic<bool> parked_{false};
+    std::atomic<std::uint64_t> unread_{0};  ///< cycles while parked, not yet taken
     std::atomic<std::uint64_t> heartbeat_{0};
 
     // Loop state (real-time thread only).

@@ -60,7 +60,9 @@ class Supervisor {
     static constexpr std::uint64_t request_reload = 1ull << 32;
 
   private:
-    struct Pending {
+    // nlohmann::json's moves are not noexcept, hence the check; a Pending is made and moved by
+    // the supervisor only, never on the real-time path.
+    struct Pending {  // NOLINT(bugprone-exception-escape)
         std::uint64_t client = 0;
         protocol::json id;
         std::string what;  ///< for the log: "valve V-1 open 100 % for 300 s"
