@@ -61,7 +61,7 @@ void InputConversion::convert(const InputFrame& in, double t_s,
             store(out.sample, i, v);
             out.ma[i] = nan;
             out.sample.status[i] = in.status[i] != core::ChannelStatus::ok ? in.status[i]
-                                   : std::isfinite(v)                     ? core::ChannelStatus::ok
+                                   : std::isfinite(v)                      ? core::ChannelStatus::ok
                                                       : core::ChannelStatus::not_finite;
             continue;
         }

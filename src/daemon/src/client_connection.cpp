@@ -63,6 +63,7 @@ ClientConnection::ReadStatus ClientConnection::read_available(std::size_t budget
 }
 
 bool ClientConnection::send_event(std::string_view body, double t_s) {
+    if (peer_closed_) return false;  // it has said goodbye: its replies only
     if (queue_.size() >= queue_limit_) {
         ++dropped_pending_;
         ++dropped_total_;

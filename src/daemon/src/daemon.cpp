@@ -46,6 +46,9 @@ int Daemon::run() {
         sigaddset(&mask, s);
     pthread_sigmask(SIG_BLOCK, &mask, nullptr);
     ::signal(SIGPIPE, SIG_IGN);
+    // A file-size limit (LimitFSIZE=) must fail the recording's writes (EFBIG, reported), not
+    // kill the daemon that drives the valves.
+    ::signal(SIGXFSZ, SIG_IGN);
 
     common::Config config;
     try {

@@ -175,12 +175,29 @@ void Recorder::flush() {
     file_bytes_ += done;
     buffer_.erase(0, done);
     if (done > 0) ::fdatasync(fd_);
+    // Everything was written: the disk takes rows again (the error, if any, is over).
+    if (buffer_.empty()) error_.clear();
     last_flush_wall_s_ = now_wall_s_;
 }
 
 void Recorder::tick(double wall_s) {
     now_wall_s_ = wall_s;
-    if (wall_s - last_flush_wall_s_ >= config_.flush_period_s) flush();
+    if (wall_s - last_flush_wall_s_ < config_.flush_period_s) return;
+    // No file (the directory refused a new one at a rotation or a reopen): try again, as
+    // often as rows would be written, and keep the rows meanwhile (bounded, rows_lost).
+    if (config_.enabled && fd_ < 0) {
+        last_flush_wall_s_ = wall_s;
+        open_keeping_rows();
+    }
+    flush();
+}
+
+void Recorder::open_keeping_rows() {
+    // Rows not written yet go to the new file after its header.
+    std::string pending;
+    pending.swap(buffer_);
+    open_file();
+    buffer_ += pending;
 }
 
 void Recorder::reopen() {
@@ -188,11 +205,7 @@ void Recorder::reopen() {
     flush();
     if (fd_ >= 0) ::close(fd_);
     fd_ = -1;
-    // Rows not written to the old file go to the new one after its header.
-    std::string pending;
-    pending.swap(buffer_);
-    open_file();
-    buffer_ += pending;
+    open_keeping_rows();
 }
 
 void Recorder::close() {

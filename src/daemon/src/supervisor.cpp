@@ -219,7 +219,8 @@ void Supervisor::tick() {
 
     std::vector<std::uint64_t> gone;
     for (auto& [id, c] : clients_) {
-        if (c->wants_write() && !c->epollout && !c->flush())
+        if ((c->wants_write() && !c->epollout && !c->flush()) ||
+            (c->peer_closed() && !c->wants_write()))
             gone.push_back(id);
         else
             update_epoll(*c);
@@ -230,8 +231,22 @@ void Supervisor::tick() {
     const double now = monotonic_s();
     recorder_.tick(now);
     if (recorder_.last_error() != reported_recorder_error_) {
+        const bool was_failing = !reported_recorder_error_.empty();
         reported_recorder_error_ = recorder_.last_error();
-        if (!reported_recorder_error_.empty()) spdlog::error("{}", reported_recorder_error_);
+        const bool failing = !reported_recorder_error_.empty();
+        if (failing)
+            spdlog::error("{}", reported_recorder_error_);
+        else
+            spdlog::info("recording {}: rows are written again ({} rows lost so far)",
+                         recorder_.path(), recorder_.rows_lost());
+        // Detection goes on without the recording; the operator hears of it as of a signal.
+        if (failing != was_failing) {
+            const std::string body =
+                protocol::encode_body(protocol::fault_event("recording", "write_failed", failing));
+            for (auto& [id, c] : clients_)
+                if (c->topics & protocol::bit(protocol::Topic::fault))
+                    c->send_event(body, now_t_s());
+        }
     }
     notifier_.watchdog(now, loop_.heartbeat());
     if (ready_sent_ && now - last_status_s_ >= config_.daemon.status_period_s) {
@@ -430,18 +445,22 @@ void Supervisor::on_client(ClientConnection& c, std::uint32_t events) {
                                      " so far); skipped to its end"));
         for (const auto& line : lines)
             handle_line(c, line);
-        if (status == ClientConnection::ReadStatus::closed || (events & (EPOLLHUP | EPOLLERR))) {
-            // Whatever is queued for it cannot be delivered any more.
+        if (events & (EPOLLHUP | EPOLLERR)) {
+            // Both directions are gone: whatever is queued cannot be delivered any more.
             return close_client(id, "disconnected");
         }
+        // End of its input (a half-close, or a close whose other half we have not seen yet):
+        // the replies to what it sent still go out, then the connection is closed.
+        if (status == ClientConnection::ReadStatus::closed) c.mark_peer_closed();
     }
     if (c.wants_write() && !c.flush()) return close_client(id, "the peer closed its end");
+    if (c.peer_closed() && !c.wants_write()) return close_client(id, "disconnected");
     update_epoll(c);
 }
 
 void Supervisor::update_epoll(ClientConnection& c) {
     const bool want_out = c.wants_write();
-    const bool want_in = !c.input_paused();
+    const bool want_in = !c.input_paused() && !c.peer_closed();
     if (want_out == c.epollout && want_in == c.epollin) return;
     epoll_event ev{};
     ev.events = (want_in ? (EPOLLIN | EPOLLRDHUP) : 0u) | (want_out ? EPOLLOUT : 0u);

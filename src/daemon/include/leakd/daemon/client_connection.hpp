@@ -4,7 +4,8 @@
 // bounded queue of what leakd sends it, written without ever blocking. When the queue is full
 // events are dropped and counted, and the client is told how many once there is room again;
 // replies are never dropped: instead leakd stops reading from a client that lets replies pile
-// up unread.
+// up unread. A client that closes its sending end (shutdown(SHUT_WR), as `socat` does at the end
+// of its input) still gets the replies to what it sent, and then the connection is closed.
 
 #include <cstdint>
 #include <deque>
@@ -39,6 +40,10 @@ class ClientConnection {
     /// Writes as much as the socket takes now. False when the peer is gone.
     bool flush();
     [[nodiscard]] bool wants_write() const { return !queue_.empty(); }
+    /// The peer closed its sending end: nothing more is read from it, no more events are
+    /// queued for it, and it is closed once what is queued (its replies) has been written.
+    void mark_peer_closed() { peer_closed_ = true; }
+    [[nodiscard]] bool peer_closed() const { return peer_closed_; }
     /// The client does not read its replies: stop reading its commands for now. Events never
     /// fill the queue beyond its limit, so only unread replies get it past the allowance.
     [[nodiscard]] bool input_paused() const {
@@ -70,6 +75,7 @@ class ClientConnection {
     std::size_t queue_limit_;
     std::string in_;
     bool discarding_ = false;  ///< inside an over-long line, until its newline
+    bool peer_closed_ = false;
     std::size_t discarded_ = 0;
     std::deque<std::string> queue_;
     std::size_t front_sent_ = 0;  ///< bytes of queue_.front() already written

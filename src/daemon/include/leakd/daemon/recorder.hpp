@@ -32,7 +32,8 @@ class Recorder {
     /// Writes the buffered rows and syncs them; `wall_s` is the monotonic wall time, for the
     /// flush period and the rotation by age.
     void flush();
-    /// flush() when the flush period has passed since the last one.
+    /// flush() when the flush period has passed since the last one; without a file (the
+    /// directory refused one), first a new attempt to open one.
     void tick(double wall_s);
     /// Closes the current file and starts a new one (SIGHUP, rotation).
     void reopen();
@@ -53,6 +54,7 @@ class Recorder {
 
   private:
     void open_file();
+    void open_keeping_rows();
     void prune();
 
     common::RecordingConfig config_;
