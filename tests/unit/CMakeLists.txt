@@ -1,7 +1,7 @@
 # leakd_add_test(NAME SOURCES... LIBS ... [LABELS ...]): one GoogleTest binary, its cases
 # registered with CTest one by one.
 function(leakd_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "SERIAL" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main GTest::gmock leakd_warnings)
   target_compile_definitions(${name} PRIVATE LEAKD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -14,7 +14,13 @@ function(leakd_add_test name)
   if(n GREATER 1)
     message(FATAL_ERROR "leakd_add_test(${name}): one label only, got ${T_LABELS}")
   endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+  # SERIAL: timing is asserted (deadlines on the real clock), so no other test beside it.
+  if(T_SERIAL)
+    set(serial RUN_SERIAL TRUE)
+  else()
+    set(serial)
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" ${serial} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 add_subdirectory(core)

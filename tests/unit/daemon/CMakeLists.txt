@@ -19,5 +19,6 @@ target_compile_options(test_rt_allocation PRIVATE -Wno-mismatched-new-delete)
 leakd_add_test(test_rt_syscalls SOURCES test_rt_syscalls.cpp LIBS leakd_daemon leakd_hal_sim)
 
 # leakd in-process on the test double: the socket, its abuse, credentials, reload, systemd.
+# Serial: the abuse test asserts that no deadline is missed on the real clock.
 leakd_add_test(test_supervisor SOURCES test_supervisor.cpp test_sd_notify.cpp
-               LIBS leakd_daemon yaml-cpp)
+               LIBS leakd_daemon yaml-cpp SERIAL)
