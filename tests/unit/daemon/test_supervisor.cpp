@@ -4,8 +4,12 @@
 // not stop others being served nor make the loop miss a deadline.
 
 #include <atomic>
+#include <cstring>
 #include <filesystem>
 #include <grp.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <sys/un.h>
 #include <sys/wait.h>
 #include <thread>
 
@@ -159,19 +163,47 @@ TEST(Supervisor, ValveTestsNeedTheConfigsPermission) {
 
 /// In a child that has become uid/gid `id` with the supplementary `groups`, sends `request`
 /// and returns the reply line (through a pipe).
+/// `request` sent as another user (uid, primary group, supplementary groups); its reply line.
+/// The forked child makes system calls only: another thread of this process (the daemon's) may
+/// hold the allocator's lock at the fork (ASan's, glibc's), and the child would wait on it for
+/// ever. Everything it needs is prepared before the fork.
 std::string request_as(const std::string& socket, uid_t id, gid_t gid, std::vector<gid_t> groups,
                        const std::string& request) {
+    sockaddr_un addr{};
+    addr.sun_family = AF_UNIX;
+    if (socket.size() >= sizeof addr.sun_path) return "socket path too long";
+    std::memcpy(addr.sun_path, socket.c_str(), socket.size() + 1);
+    const std::string line = request + "\n";
     int p[2];
     if (pipe(p) != 0) return "pipe failed";
     const pid_t pid = fork();
     if (pid == 0) {
         ::close(p[0]);
-        std::string out = "drop failed";
-        if (setgroups(groups.size(), groups.data()) == 0 && setgid(gid) == 0 && setuid(id) == 0) {
-            LineClient c(socket);
-            out = c.connected() ? (c.line(), c.request(request).dump()) : "connect failed";
+        const auto say = [&](const char* what) {
+            (void)!write(p[1], what, std::strlen(what));
+            _exit(0);
+        };
+        if (setgroups(groups.size(), groups.data()) != 0 || setgid(gid) != 0 || setuid(id) != 0)
+            say("drop failed");
+        const int fd = ::socket(AF_UNIX, SOCK_STREAM, 0);
+        if (fd < 0 || ::connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0)
+            say("connect failed");
+        if (::send(fd, line.data(), line.size(), MSG_NOSIGNAL) != static_cast<ssize_t>(line.size()))
+            say("send failed");
+        // The hello line, then the reply: pass on what arrives until two lines are in.
+        static char buf[1 << 16];
+        std::size_t have = 0;
+        int lines = 0;
+        while (lines < 2 && have < sizeof buf) {
+            pollfd pfd{fd, POLLIN, 0};
+            if (::poll(&pfd, 1, 10'000) <= 0) break;
+            const ssize_t n = ::recv(fd, buf + have, sizeof buf - have, 0);
+            if (n <= 0) break;
+            for (ssize_t i = 0; i < n; ++i)
+                lines += buf[have + static_cast<std::size_t>(i)] == '\n' ? 1 : 0;
+            have += static_cast<std::size_t>(n);
         }
-        (void)!write(p[1], out.data(), out.size());
+        (void)!write(p[1], buf, have);
         _exit(0);
     }
     ::close(p[1]);
@@ -182,7 +214,10 @@ std::string request_as(const std::string& socket, uid_t id, gid_t gid, std::vect
         got.append(buf, static_cast<std::size_t>(n));
     ::close(p[0]);
     waitpid(pid, nullptr, 0);
-    return got;
+    // The reply: the second line (the first is the hello).
+    const auto nl = got.find('\n');
+    if (nl == std::string::npos) return got;
+    return got.substr(nl + 1);
 }
 
 TEST(Supervisor, AValveCommandFromOutsideTheOperatorGroupIsRefused) {
