@@ -318,7 +318,7 @@ Outcome request_stream(std::string_view data) {
     SocketPair pair;
     daemon::ClientConnection connection(pair.release_daemon_end(), 16, {}, max_line, 1024);
     Framed got;
-    std::vector<std::size_t> overlong;
+    std::vector<daemon::ClientConnection::Overlong> overlong;
     auto drain = [&] {
         while (pending(connection.fd()) > 0)
             if (connection.read_available(read_budget, got.lines, overlong) !=

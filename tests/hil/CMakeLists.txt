@@ -6,8 +6,26 @@ leakd_add_test(test_hil_targets SOURCES test_targets.cpp hil_support.cpp LIBS le
 
 # leakd and leakctl themselves, as an operator uses them, on SimDaq with the simulated clock
 # (issue 6 §7). The binaries are run, not linked: the tests see what a user sees.
-leakd_add_test(test_hil_leakd SOURCES test_leakd_workflow.cpp LIBS nlohmann_json::nlohmann_json
-               LABELS hil)
-target_compile_definitions(test_hil_leakd PRIVATE LEAKD_BIN="$<TARGET_FILE:leakd>"
-                           LEAKCTL_BIN="$<TARGET_FILE:leakctl>" LEAKSIM_BIN="$<TARGET_FILE:leaksim>")
-add_dependencies(test_hil_leakd leakd leakctl leaksim)
+leakd_add_test(test_hil_leakd SOURCES test_leakd_workflow.cpp leakd_process.cpp
+               LIBS nlohmann_json::nlohmann_json LABELS hil)
+
+# Fault injection end to end (issue 8 §2, docs/reliability.md §2): signal faults, DAQ errors,
+# clock jumps and overruns, recording faults, SIGKILL and restart, configuration errors.
+# The real-clock cases (FaultsClock) run alone: they count deadline misses.
+leakd_add_test(test_hil_faults SOURCES test_faults.cpp leakd_process.cpp
+               LIBS leakd_common nlohmann_json::nlohmann_json LABELS hil
+               SERIAL_TESTS "FaultsClock.*")
+
+foreach(t test_hil_leakd test_hil_faults)
+  target_compile_definitions(${t} PRIVATE LEAKD_BIN="$<TARGET_FILE:leakd>"
+                             LEAKCTL_BIN="$<TARGET_FILE:leakctl>" LEAKSIM_BIN="$<TARGET_FILE:leaksim>")
+  add_dependencies(${t} leakd leakctl leaksim)
+endforeach()
+
+# Socket abuse (issue 8 §3): the real leakd on SimDaq on the real clock, abused through its
+# socket; docs/reliability.md §3 quotes what the last test prints.
+# Alone (SERIAL): it asserts that no deadline is missed on the real clock.
+leakd_add_test(test_hil_socket_abuse SOURCES test_socket_abuse.cpp
+               LIBS nlohmann_json::nlohmann_json Threads::Threads LABELS hil SERIAL)
+target_compile_definitions(test_hil_socket_abuse PRIVATE LEAKD_BIN="$<TARGET_FILE:leakd>")
+add_dependencies(test_hil_socket_abuse leakd)

@@ -23,108 +23,19 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "leakd_process.hpp"
+
 using json = nlohmann::json;
 using testing::HasSubstr;
 
 namespace {
 
-const std::string src = LEAKD_SOURCE_DIR;
-
-struct TempDir {
-    std::filesystem::path path;
-    TempDir() {
-        std::string t = (std::filesystem::temp_directory_path() / "leakd-hil-XXXXXX").string();
-        path = ::mkdtemp(t.data());
-    }
-    ~TempDir() {
-        std::error_code ec;
-        std::filesystem::remove_all(path, ec);
-    }
-    [[nodiscard]] std::string operator/(const std::string& n) const { return (path / n).string(); }
-};
-
-struct Result {
-    int code = -1;
-    std::string out;
-};
-
-/// Runs a command line (through the shell), capturing stdout (stderr goes to stdout too).
-Result sh(const std::string& cmd) {
-    Result r;
-    FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
-    if (!p) return r;
-    char buf[4096];
-    std::size_t n;
-    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0)
-        r.out.append(buf, n);
-    const int st = ::pclose(p);
-    r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    return r;
-}
-
-/// leakd in a child process, its stderr in a log file.
-class Leakd {
-  public:
-    Leakd(const TempDir& dir, const std::string& scenario) : dir_(dir) {
-        socket = dir / "leakd.sock";
-        log = dir / "leakd.log";
-        pid_ = ::fork();
-        if (pid_ == 0) {
-            std::freopen(log.c_str(), "w", stderr);
-            const std::string cfg = src + "/config/prototype-sim.yaml";
-            const std::string sc = src + "/config/scenarios/" + scenario;
-            const std::string rec = dir / "rec";
-            ::execl(LEAKD_BIN, LEAKD_BIN, "--config", cfg.c_str(), "--scenario", sc.c_str(),
-                    "--socket", socket.c_str(), "--record-dir", rec.c_str(), "--simulated-clock",
-                    static_cast<char*>(nullptr));
-            std::_Exit(127);
-        }
-        for (int i = 0; i < 400 && !std::filesystem::exists(socket); ++i)
-            std::this_thread::sleep_for(std::chrono::milliseconds(25));
-    }
-    ~Leakd() {
-        if (pid_ > 0) {
-            ::kill(pid_, SIGKILL);
-            ::waitpid(pid_, nullptr, 0);
-        }
-    }
-    /// SIGTERM and the exit code (-1 if it did not exit within `timeout_s`).
-    int terminate(double timeout_s = 20.0) {
-        ::kill(pid_, SIGTERM);
-        const auto end =
-            std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-        while (std::chrono::steady_clock::now() < end) {
-            int st = 0;
-            if (::waitpid(pid_, &st, WNOHANG) == pid_) {
-                pid_ = -1;
-                return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-            }
-            std::this_thread::sleep_for(std::chrono::milliseconds(20));
-        }
-        return -1;
-    }
-    /// leakctl against this leakd.
-    [[nodiscard]] Result ctl(const std::string& args) const {
-        return sh(std::string(LEAKCTL_BIN) + " --socket " + socket + " " + args);
-    }
-    std::string socket, log;
-
-  private:
-    const TempDir& dir_;
-    pid_t pid_ = -1;
-};
-
-/// The JSON lines of a `watch --json` output.
-std::vector<json> messages(const std::string& out) {
-    std::vector<json> v;
-    std::istringstream in(out);
-    std::string line;
-    while (std::getline(in, line)) {
-        json j = json::parse(line, nullptr, false);
-        if (j.is_object()) v.push_back(j);
-    }
-    return v;
-}
+using leakd::hil::Leakd;
+using leakd::hil::messages;
+using leakd::hil::Result;
+using leakd::hil::sh;
+using leakd::hil::TempDir;
+const std::string& src = leakd::hil::source_dir;
 
 TEST(LeakdWorkflow, ValveOpenAlarmIsolationAckCloseRearm) {
     TempDir dir;

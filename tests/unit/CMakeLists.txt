@@ -1,7 +1,7 @@
 # leakd_add_test(NAME SOURCES... LIBS ... [LABELS ...]): one GoogleTest binary, its cases
 # registered with CTest one by one.
 function(leakd_add_test name)
-  cmake_parse_arguments(T "SERIAL" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "SERIAL" "SERIAL_TESTS" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main GTest::gmock leakd_warnings)
   target_compile_definitions(${name} PRIVATE LEAKD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -20,7 +20,15 @@ function(leakd_add_test name)
   else()
     set(serial)
   endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" ${serial} DISCOVERY_TIMEOUT 60)
+  if(T_SERIAL_TESTS)
+    # SERIAL_TESTS: a gtest filter of the tests that run alone; the others run beside others.
+    gtest_discover_tests(${name} TEST_FILTER "-${T_SERIAL_TESTS}"
+                         PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(${name} TEST_FILTER "${T_SERIAL_TESTS}"
+                         PROPERTIES LABELS "${T_LABELS}" RUN_SERIAL TRUE DISCOVERY_TIMEOUT 60)
+  else()
+    gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" ${serial} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 add_subdirectory(core)

@@ -18,7 +18,7 @@ ClientConnection::~ClientConnection() {
 
 ClientConnection::ReadStatus ClientConnection::read_available(std::size_t budget,
                                                               std::vector<std::string>& lines,
-                                                              std::vector<std::size_t>& overlong) {
+                                                              std::vector<Overlong>& overlong) {
     std::array<char, 16384> buf;  // NOLINT(cppcoreguidelines-pro-type-member-init): read() fills it
     std::size_t got = 0;
     while (got < budget) {
@@ -46,7 +46,7 @@ ClientConnection::ReadStatus ClientConnection::read_available(std::size_t budget
                 in_.append(buf.data() + start, end - start);
                 if (in_.size() > max_line_) {
                     // Too long: answered once, then skipped to its newline.
-                    overlong.push_back(in_.size());
+                    overlong.push_back({lines.size(), in_.size()});
                     in_.clear();
                     in_.shrink_to_fit();
                     discarding_ = !nl;

@@ -52,12 +52,12 @@ int Daemon::run() {
 
     common::Config config;
     try {
-        config = common::load_config(options_.config_path);
+        config = common::load_config(options_.config_path, options_.set);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "leakd: %s\n", e.what());
         return 2;
     }
-    const Overrides overrides{options_.socket_path, options_.record_dir};
+    const Overrides overrides{options_.socket_path, options_.record_dir, options_.set};
     apply_overrides(config, overrides);
     if (options_.no_record) config.recording.enabled = false;
     if (options_.scenario) config.daq.sim.scenario = *options_.scenario;
@@ -86,6 +86,7 @@ int Daemon::run() {
     RtLoopOptions loop_options;
     loop_options.simulated_clock = options_.simulated_clock;
     loop_options.time_scale = options_.time_scale;
+    loop_options.wait_for_reopen = options_.simulated_clock;
     std::unique_ptr<RtLoop> loop;
     try {
         loop = std::make_unique<RtLoop>(config, *daq, loop_options);

@@ -19,6 +19,9 @@ int leakd_main(int argc, char** argv, const DaqFactory& factory) {
     auto* check_opt =
         app.add_option("--check-config", check,
                        "validate FILE, print the derived values and the channel map, exit 0 or 2");
+    app.add_option("--set", o.set,
+                   "override a configuration value: dotted.key=value (repeatable; kept across "
+                   "reloads)");
     app.add_option("--socket", socket, "socket path (overrides daemon.socket.path)");
     app.add_option("--record-dir", record_dir, "recording directory (overrides recording.dir)");
     app.add_option("--scenario", scenario,
@@ -44,7 +47,7 @@ int leakd_main(int argc, char** argv, const DaqFactory& factory) {
 
     if (check_opt->count() > 0) {
         try {
-            const auto c = common::load_config(check);
+            const auto c = common::load_config(check, o.set);
             std::fputs(describe_config(c).c_str(), stdout);
             return 0;
         } catch (const std::exception& e) {

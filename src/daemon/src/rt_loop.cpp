@@ -89,6 +89,7 @@ bool RtLoop::cycle() noexcept {
 
     skipped_ = clock_.advance();
     period_index_ += 1 + skipped_;
+    period_now_.store(period_index_, std::memory_order_release);
     if (skipped_ > 0) {
         ++misses_total_;
         skipped_total_ += skipped_;
@@ -104,6 +105,15 @@ bool RtLoop::cycle() noexcept {
 void RtLoop::read_inputs(Snapshot& s) noexcept {
     s.read_status = hal::IoStatus::ok;
     s.daq_error = 0;
+    if (options_.wait_for_reopen && parked_.load(std::memory_order_acquire)) {
+        // Not real time: wait for the supervisor's reopen attempt that is due (see
+        // reopen_tried), as the real clock's cycles would wait for their deadlines; a
+        // successful one makes this cycle read.
+        const timespec pause{0, 200'000};
+        while (period_index_ >= parked_until_.load(std::memory_order_acquire) &&
+               parked_.load(std::memory_order_acquire) && !stop_.load(std::memory_order_acquire))
+            nanosleep(&pause, nullptr);
+    }
     if (parked_.load(std::memory_order_acquire)) {
         hal::InputConversion::mark_failed(s.t_s, converted_);
         s.read_status = hal::IoStatus::device_lost;
@@ -205,6 +215,9 @@ void RtLoop::enter_safe(SafeReason why) noexcept {
         // Best effort, then hand the device to the supervisor for reopening.
         (void)daq_.write(outputs_.safe());
         unread_.store(0, std::memory_order_relaxed);
+        // The attempt that is due (a second after the last one), or one at once.
+        if (parked_until_.load(std::memory_order_relaxed) <= period_index_)
+            parked_until_.store(period_index_ + 1, std::memory_order_relaxed);
         parked_.store(true, std::memory_order_release);
     }
 }

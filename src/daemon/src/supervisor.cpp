@@ -219,8 +219,7 @@ void Supervisor::tick() {
 
     std::vector<std::uint64_t> gone;
     for (auto& [id, c] : clients_) {
-        if ((c->wants_write() && !c->epollout && !c->flush()) ||
-            (c->peer_closed() && !c->wants_write()))
+        if ((c->wants_write() && !c->epollout && !c->flush()) || c->finished())
             gone.push_back(id);
         else
             update_epoll(*c);
@@ -255,10 +254,15 @@ void Supervisor::tick() {
     }
     // Once a second of plant time: once a wall-clock second at the plant's pace, and as often
     // per cycle with a faster or simulated clock (so that a simulated outage lasts as long in
-    // cycles whatever the clock).
-    if (loop_.daq_parked() && have_latest_ && latest_.t_s - last_reopen_try_s_ >= 1.0) {
-        last_reopen_try_s_ = latest_.t_s;
+    // cycles whatever the clock). Counted in the loop's own periods, not the drained
+    // snapshots' time, which lags by up to the ring (8192 cycles) with the simulated clock;
+    // the simulated loop waits for each attempt (RtLoop::reopen_tried).
+    if (loop_.daq_parked() &&
+        (loop_.period_index() >= next_reopen_period_ || loop_.waiting_for_reopen())) {
+        next_reopen_period_ = loop_.period_index() +
+                              static_cast<std::uint64_t>(std::ceil(1.0 / loop_.period_s() - 1e-9));
         reopen_daq();
+        loop_.reopen_tried(next_reopen_period_);
     }
     if (loop_.finished() && !stopping_) {
         drain_snapshots();
@@ -423,7 +427,14 @@ void Supervisor::accept_clients() {
         ++clients_served_;
         spdlog::debug("client {} connected: {}", id, who(*c));
         send(*c, hello());
+        // The hello leaves now, not at the next tick (up to 20 ms later).
+        ClientConnection& client = *c;
         clients_.emplace(id, std::move(c));
+        if (!client.flush()) {
+            close_client(id, "the peer closed its end");
+            continue;
+        }
+        update_epoll(client);
     }
 }
 
@@ -434,17 +445,27 @@ void Supervisor::on_client(ClientConnection& c, std::uint32_t events) {
     }
     if (events & (EPOLLIN | EPOLLRDHUP | EPOLLHUP | EPOLLERR)) {
         std::vector<std::string> lines;
-        std::vector<std::size_t> overlong;
+        std::vector<ClientConnection::Overlong> overlong;
         const auto status = c.input_paused() ? ClientConnection::ReadStatus::open
                                              : c.read_available(read_budget, lines, overlong);
-        for (std::size_t n : overlong)
-            send(c, protocol::reply_error(
-                        nullptr, "line too long: more than " +
-                                     std::to_string(config_.daemon.clients.max_line_bytes) +
-                                     " bytes without a newline (" + std::to_string(n) +
-                                     " so far); skipped to its end"));
-        for (const auto& line : lines)
-            handle_line(c, line);
+        // One reply per line in the order of the lines: a client that sends ids as null (or
+        // none) pairs replies with requests by their order.
+        std::size_t next_overlong = 0;
+        auto answer_overlong = [&](std::size_t before) {
+            for (; next_overlong < overlong.size() && overlong[next_overlong].before <= before;
+                 ++next_overlong)
+                send(c, protocol::reply_error(
+                            nullptr, "line too long: more than " +
+                                         std::to_string(config_.daemon.clients.max_line_bytes) +
+                                         " bytes without a newline (" +
+                                         std::to_string(overlong[next_overlong].bytes) +
+                                         " so far); skipped to its end"));
+        };
+        for (std::size_t i = 0; i < lines.size(); ++i) {
+            answer_overlong(i);
+            handle_line(c, lines[i]);
+        }
+        answer_overlong(lines.size());
         if (events & (EPOLLHUP | EPOLLERR)) {
             // Both directions are gone: whatever is queued cannot be delivered any more.
             return close_client(id, "disconnected");
@@ -454,7 +475,7 @@ void Supervisor::on_client(ClientConnection& c, std::uint32_t events) {
         if (status == ClientConnection::ReadStatus::closed) c.mark_peer_closed();
     }
     if (c.wants_write() && !c.flush()) return close_client(id, "the peer closed its end");
-    if (c.peer_closed() && !c.wants_write()) return close_client(id, "disconnected");
+    if (c.finished()) return close_client(id, "disconnected");
     update_epoll(c);
 }
 
@@ -640,7 +661,7 @@ void Supervisor::reload() {
     recorder_.reopen();
     common::Config fresh;
     try {
-        fresh = common::load_config(config_.path);
+        fresh = common::load_config(config_.path, overrides_.set);
     } catch (const common::ConfigError& e) {
         spdlog::error("reload: {}; the running configuration stays", e.what());
         return;

@@ -27,10 +27,16 @@ class ClientConnection {
     ClientConnection& operator=(const ClientConnection&) = delete;
 
     enum class ReadStatus { open, closed };
+    /// An over-long line: where it came among the lines (its reply goes before that of
+    /// lines[before], so that replies keep the order of the requests) and its length so far.
+    struct Overlong {
+        std::size_t before = 0;
+        std::size_t bytes = 0;
+    };
     /// Reads what is there (at most `budget` bytes); complete lines go to `lines`, and each
-    /// over-long line gives one entry in `overlong` (its length so far).
+    /// over-long line gives one entry in `overlong`.
     ReadStatus read_available(std::size_t budget, std::vector<std::string>& lines,
-                              std::vector<std::size_t>& overlong);
+                              std::vector<Overlong>& overlong);
 
     /// Queues a message (its body serialised once for every client; seq and t_s added here).
     /// Events are dropped when the queue is full; replies and notices never are.
@@ -44,6 +50,9 @@ class ClientConnection {
     /// queued for it, and it is closed once what is queued (its replies) has been written.
     void mark_peer_closed() { peer_closed_ = true; }
     [[nodiscard]] bool peer_closed() const { return peer_closed_; }
+    /// Half-closed and nothing more owed: no reply queued, none waiting for the loop (a
+    /// valve, ack or rearm command's reply comes a cycle later).
+    [[nodiscard]] bool finished() const { return peer_closed_ && queue_.empty() && in_flight == 0; }
     /// The client does not read its replies: stop reading its commands for now. Events never
     /// fill the queue beyond its limit, so only unread replies get it past the allowance.
     [[nodiscard]] bool input_paused() const {

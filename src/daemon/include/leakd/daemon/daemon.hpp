@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "leakd/common/config.hpp"
 #include "leakd/hal/daq.hpp"
@@ -18,6 +19,7 @@ using DaqFactory = std::function<std::unique_ptr<hal::Daq>(const common::Config&
 
 struct DaemonOptions {
     std::string config_path;
+    std::vector<std::string> set;  ///< --set KEY=VALUE overrides, re-applied on every reload
     std::optional<std::string> socket_path;
     std::optional<std::string> record_dir;
     std::optional<std::string> scenario;  ///< overrides daq.sim.scenario (the sim driver)

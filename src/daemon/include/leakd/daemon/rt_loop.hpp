@@ -34,6 +34,9 @@ struct RtLoopOptions {
     double time_scale = 1.0;           ///< real clock: the loop runs this many times faster
     std::size_t ring_capacity = 8192;  ///< snapshots in flight to the supervisor
     std::size_t command_capacity = 64;
+    /// Simulated clock with a supervisor: a parked cycle waits for the reopen attempt that is
+    /// due (reopen_tried). Off for tests that drive cycles alone.
+    bool wait_for_reopen = false;
 };
 
 class RtLoop {
@@ -68,6 +71,11 @@ class RtLoop {
     [[nodiscard]] std::uint64_t heartbeat() const noexcept {
         return heartbeat_.load(std::memory_order_acquire);
     }
+    /// The period the loop has reached (skipped ones included): its own plant time, ahead of
+    /// the snapshots the supervisor has drained (with the simulated clock by up to the ring).
+    [[nodiscard]] std::uint64_t period_index() const noexcept {
+        return period_now_.load(std::memory_order_acquire);
+    }
     [[nodiscard]] bool finished() const noexcept {
         return finished_.load(std::memory_order_acquire);
     }
@@ -77,6 +85,17 @@ class RtLoop {
         return parked_.load(std::memory_order_acquire);
     }
     void unpark() noexcept { parked_.store(false, std::memory_order_release); }
+    /// The supervisor tried to reopen the parked DAQ; the next attempt is due at `next_period`.
+    /// With the simulated clock a parked cycle costs nothing, and the loop would otherwise run
+    /// the whole ring ahead between two attempts: it waits at `next_period` for the attempt.
+    void reopen_tried(std::uint64_t next_period) noexcept {
+        parked_until_.store(next_period, std::memory_order_release);
+    }
+    /// The simulated loop waits for an attempt now (however the two sides' counts raced).
+    [[nodiscard]] bool waiting_for_reopen() const noexcept {
+        return options_.wait_for_reopen && daq_parked() &&
+               period_index() >= parked_until_.load(std::memory_order_acquire);
+    }
     /// The cycles run without reading the parked DAQ since the last call (or since it was
     /// parked), for Daq::cycles_unread.
     std::uint64_t take_unread_cycles() noexcept {
@@ -120,6 +139,8 @@ class RtLoop {
     std::atomic<bool> parked_{false};
     std::atomic<std::uint64_t> unread_{0};  ///< cycles while parked, not yet taken
     std::atomic<std::uint64_t> heartbeat_{0};
+    std::atomic<std::uint64_t> period_now_{0};
+    std::atomic<std::uint64_t> parked_until_{0};  ///< simulated clock: parked cycles run to here
 
     // Loop state (real-time thread only).
     int max_failures_;

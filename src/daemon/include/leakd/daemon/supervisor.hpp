@@ -30,6 +30,7 @@ namespace leakd::daemon {
 struct Overrides {
     std::optional<std::string> socket_path;
     std::optional<std::string> record_dir;
+    std::vector<std::string> set;  ///< --set KEY=VALUE, applied by the loader on every load
 };
 
 /// Applies the command line's overrides to a configuration.
@@ -120,7 +121,7 @@ class Supervisor {
     bool input_error_ = false;
     double start_wall_s_ = 0.0;
     double last_status_s_ = 0.0;
-    double last_reopen_try_s_ = -1e300;
+    std::uint64_t next_reopen_period_ = 0;  ///< the loop's period of the next reopen attempt
     std::uint64_t clients_refused_ = 0;
     double last_refusal_log_s_ = -1e300;
     std::string reported_recorder_error_;
