@@ -173,6 +173,18 @@ bool wait_for(const std::function<bool()>& cond, double timeout_s) {
     return cond();
 }
 
+/// The first status reply of a leakd just started (null json if none within 20 s).
+json first_status(const Leakd& d) {
+    json st;
+    (void)wait_for(
+        [&] {
+            st = d.status();
+            return st.is_object();
+        },
+        20);
+    return st;
+}
+
 // ---- 1. signal faults ----------------------------------------------------------------------
 
 struct SignalCase {
@@ -762,14 +774,8 @@ TEST(FaultsRestart, SigkillMidRunLeavesAReplayableRecordingAndRestartsCleanly) {
 
     // The restart: the stale socket replaced, a new recording, the old one untouched.
     Leakd d2(dir, LeakdArgs{.scenario = dir / "scenario.yaml"});
-    json st;
-    ASSERT_TRUE(wait_for(
-        [&] {
-            st = d2.status();
-            return st.is_object();
-        },
-        20))
-        << read_text(d2.log);
+    json st = first_status(d2);
+    ASSERT_TRUE(st.is_object()) << read_text(d2.log);
     EXPECT_EQ(st["daemon"]["pid"].get<long>(), static_cast<long>(d2.pid()));
     EXPECT_THAT(read_text(d2.log), HasSubstr("listening on"));
     ASSERT_TRUE(wait_for([&] { return recordings(d2.record_dir).size() == 2; }, 10));
@@ -845,14 +851,8 @@ TEST(FaultsConfig, BadReloadKeepsTheRunningConfiguration) {
     const std::string cfg = dir / "leakd.yaml";
     write_file(cfg, sim_text());
     Leakd d(dir, LeakdArgs{.config = cfg, .scenario = "experiment1.yaml"});
-    json st;
-    ASSERT_TRUE(wait_for(
-        [&] {
-            st = d.status();
-            return st.is_object();
-        },
-        20))
-        << read_text(d.log);
+    json st = first_status(d);
+    ASSERT_TRUE(st.is_object()) << read_text(d.log);
     ASSERT_EQ(st["valve_tests"]["allowed"], true);
     const auto cycles0 = st["loop"]["cycles"].get<std::uint64_t>();
 
