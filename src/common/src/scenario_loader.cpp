@@ -116,7 +116,10 @@ plant::FaultEvent read_fault(YamlMap& m, double duration) {
 
 plant::Scenario load(YamlMap root, const Config& config) {
     plant::Scenario s;
-    s.duration_s = root.number("duration_s", Range::positive());
+    // At most 1e8 s (about three years of plant time): the runners count the cycles in a
+    // `long`, and a longer run would never end anyway.
+    constexpr double max_duration_s = 1e8;
+    s.duration_s = root.number("duration_s", Range{0.0, max_duration_s, true, false});
     s.seed = static_cast<std::uint64_t>(
         root.integer("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
 

@@ -82,6 +82,12 @@ YamlMap YamlMap::load_file(const std::string& path, const std::vector<std::strin
         auto src = std::make_shared<const YamlSource>(YamlSource{path});
         throw ConfigError(at(src, e.mark), "", "YAML syntax error: " + e.msg);
     }
+    // Overrides go into a mapping: an empty file becomes one, but a file that is a list or a
+    // scalar is refused as it would be without them (not replaced by the overrides).
+    if (!overrides.empty() && !root.IsMap()) {
+        if (root.IsDefined() && !root.IsNull()) (void)from_root(root, path);
+        root = YAML::Node(YAML::NodeType::Map);
+    }
     for (const std::string& o : overrides) {
         const auto eq = o.find('=');
         const std::string key = o.substr(0, eq);
@@ -98,7 +104,6 @@ YamlMap YamlMap::load_file(const std::string& path, const std::vector<std::strin
         } catch (const YAML::Exception& e) {
             throw ConfigError(where, key, "YAML syntax error in the value: " + e.msg);
         }
-        if (!root.IsMap()) root = YAML::Node(YAML::NodeType::Map);
         YAML::Node node = root;
         std::size_t from = 0;
         for (std::size_t dot = key.find('.'); dot != std::string::npos; dot = key.find('.', from)) {

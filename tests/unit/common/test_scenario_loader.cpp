@@ -271,3 +271,12 @@ TEST(ScenarioErrors, SyntaxError) {
 }
 
 }  // namespace
+
+// A duration the runners' cycle count cannot hold (1e300 s ran no cycle at all) is refused.
+TEST(ScenarioErrors, DurationBeyondAHundredMillionSeconds) {
+    expect_error("duration_s: 1.0e300\n", "duration_s", "duration_s", "out of range");
+    expect_error("duration_s: 1.5e8\n", "duration_s", "duration_s", "(0, 100000000]");
+    std::string longest = base;
+    longest.replace(longest.find("1200"), 4, "1.0e8");
+    EXPECT_NO_THROW((void)parse_scenario(longest, "s.yaml", sim_config()));
+}

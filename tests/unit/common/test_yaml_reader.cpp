@@ -1,3 +1,7 @@
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -48,4 +52,26 @@ TEST(YamlReader, NestedKeyPathsInMessages) {
 TEST(YamlReader, NullValueIsMissing) {
     auto m = YamlMap::load_string("a:\n", "x.yaml");
     EXPECT_THROW((void)m.number("a"), ConfigError);
+}
+
+// A --set override on a file that is a list or a scalar: the file is refused, as it is without
+// overrides, rather than replaced by the overrides' mapping. An empty file takes them.
+TEST(YamlReader, OverridesDoNotReplaceAFileThatIsNotAMapping) {
+    const std::string path =
+        (std::filesystem::temp_directory_path() / "leakd-yaml-reader-list.yaml").string();
+    for (const std::string text : {"- a\n- b\n", "just a scalar\n"}) {
+        std::ofstream(path) << text;
+        try {
+            (void)YamlMap::load_file(path, {"pipe.length_m=85"});
+            FAIL() << text;
+        } catch (const ConfigError& e) {
+            EXPECT_THAT(e.what(), HasSubstr(path));
+            EXPECT_THAT(e.what(), HasSubstr("must be a mapping of sections"));
+            EXPECT_EQ(e.where().line, 1);
+        }
+    }
+    std::ofstream(path) << "";
+    YamlMap m = YamlMap::load_file(path, {"pipe.length_m=85"});
+    EXPECT_DOUBLE_EQ(m.map("pipe").number("length_m"), 85.0);
+    std::remove(path.c_str());
 }
