@@ -15,3 +15,5 @@ leakd_add_test(test_core
 leakd_add_test(test_core_allocation SOURCES test_allocation.cpp LIBS leakd_core)
 # g++ 12 cannot see that the replaced operator new pairs with the replaced operator delete.
 target_compile_options(test_core_allocation PRIVATE -Wno-mismatched-new-delete)
+# The counting operator new (tests/support/counting_new.hpp).
+target_include_directories(test_core_allocation PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

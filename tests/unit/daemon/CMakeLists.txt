@@ -14,6 +14,8 @@ leakd_add_test(test_daemon
 leakd_add_test(test_rt_allocation SOURCES test_rt_allocation.cpp LIBS leakd_daemon)
 # g++ 12 cannot see that the replaced operator new pairs with the replaced operator delete.
 target_compile_options(test_rt_allocation PRIVATE -Wno-mismatched-new-delete)
+# The counting operator new (tests/support/counting_new.hpp).
+target_include_directories(test_rt_allocation PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 
 # Its own binary: it forks and installs a seccomp filter in the child.
 leakd_add_test(test_rt_syscalls SOURCES test_rt_syscalls.cpp LIBS leakd_daemon leakd_hal_sim)

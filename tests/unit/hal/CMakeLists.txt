@@ -11,3 +11,5 @@ leakd_add_test(test_hal
 leakd_add_test(test_hal_allocation SOURCES test_hal_allocation.cpp LIBS leakd_hal leakd_hal_sim)
 # g++ 12 cannot see that the replaced operator new pairs with the replaced operator delete.
 target_compile_options(test_hal_allocation PRIVATE -Wno-mismatched-new-delete)
+# The counting operator new (tests/support/counting_new.hpp).
+target_include_directories(test_hal_allocation PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

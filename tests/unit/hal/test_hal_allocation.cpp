@@ -10,38 +10,13 @@
 
 #include <gtest/gtest.h>
 
+#include "counting_new.hpp"
 #include "hal_test_support.hpp"
 #include "leakd/common/scenario.hpp"
 #include "leakd/hal/input_conversion.hpp"
 #include "leakd/hal/replay_daq.hpp"
 #include "leakd/hal/sim_daq.hpp"
 #include "leakd/hal/valve_outputs.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
-
-void* operator new(std::size_t n) {
-    if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-    if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-    throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-    return operator new(n);
-}
-void operator delete(void* p) noexcept {
-    std::free(p);
-}
-void operator delete[](void* p) noexcept {
-    std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-    std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-    std::free(p);
-}
 
 namespace {
 

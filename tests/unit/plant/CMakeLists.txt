@@ -17,3 +17,5 @@ leakd_add_test(test_plant_allocation SOURCES test_plant_allocation.cpp LIBS leak
 target_compile_definitions(test_plant_allocation PRIVATE ${plant_test_definitions})
 # g++ 12 cannot see that the replaced operator new pairs with the replaced operator delete.
 target_compile_options(test_plant_allocation PRIVATE -Wno-mismatched-new-delete)
+# The counting operator new (tests/support/counting_new.hpp).
+target_include_directories(test_plant_allocation PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
