@@ -48,6 +48,7 @@ RunSummary SummaryCollector::finish(double wall_s) const {
         s.position_m = finite(last_.position_mean_m);
         s.position_std_m = finite(last_.position_std_m);
         s.position_real_m = finite(last_.position_real_m);
+        s.position_ci95_m = finite(last_.position_ci95_m);
         s.leak_flow_m3s = finite(last_.leak_flow_m3s);
     }
     return s;
@@ -81,6 +82,7 @@ nlohmann::json to_json(const RunSummary& s) {
     j["position_m"] = opt(s.position_m);
     j["position_std_m"] = opt(s.position_std_m);
     j["position_real_m"] = opt(s.position_real_m);
+    j["position_ci95_m"] = opt(s.position_ci95_m);
     j["leak_flow_m3s"] = opt(s.leak_flow_m3s);
     j["friction_frozen"] = opt(s.friction_frozen);
     j["final_state"] = std::string(core::state_name(s.final_state));

@@ -224,7 +224,9 @@ nlohmann::json aggregate(const std::vector<CaseResult>& results) {
         std::string leak;
         double position = 0;
         int cases = 0, detected = 0, isolated = 0, false_alarms = 0;
-        std::vector<double> delay, err, abs_err, std_, mag;
+        int ci95_cases = 0;    ///< isolated cases with a 95 % half-width
+        int ci95_covered = 0;  ///< ... of them with the truth inside it
+        std::vector<double> delay, err, abs_err, std_, mag, ci95;
     };
     std::map<std::pair<std::string, double>, Group> groups;
     std::vector<std::string> leak_order;
@@ -251,6 +253,11 @@ nlohmann::json aggregate(const std::vector<CaseResult>& results) {
             g.err.push_back(*s.position_error_m);
             g.abs_err.push_back(std::abs(*s.position_error_m));
             if (s.position_std_m) g.std_.push_back(*s.position_std_m);
+            if (s.position_ci95_m) {
+                ++g.ci95_cases;
+                g.ci95.push_back(*s.position_ci95_m);
+                if (std::abs(*s.position_error_m) <= *s.position_ci95_m) ++g.ci95_covered;
+            }
         }
         if (s.leak_flow_error_pct) g.mag.push_back(*s.leak_flow_error_pct);
     }
@@ -278,7 +285,13 @@ nlohmann::json aggregate(const std::vector<CaseResult>& results) {
                  {"position_abs_error_mean_m", num(mean(g.abs_err))},
                  {"position_window_std_mean_m", num(mean(g.std_))},
                  {"magnitude_error_mean_pct", num(mean(g.mag))},
-                 {"magnitude_abs_error_mean_pct", num(mean(abs_mag))}});
+                 {"magnitude_abs_error_mean_pct", num(mean(abs_mag))},
+                 {"ci95_mean_m", num(mean(g.ci95))},
+                 {"ci95_covered", g.ci95_covered},
+                 // Of the isolated cases (one without a half-width is not covered); null when
+                 // none of them has one (the paper's isolation methods).
+                 {"ci95_coverage",
+                  num(g.ci95_cases ? static_cast<double>(g.ci95_covered) / g.isolated : NAN)}});
         }
     }
     return {{"type", "sweep"},
@@ -299,8 +312,9 @@ std::string markdown_table(const nlohmann::json& agg) {
     std::ostringstream s;
     s << "| leak | position (m) | detected | delay p50 (s) | delay p95 (s) | position error mean "
          "(m) "
-         "| std (m) | mean abs (m) | magnitude error mean (%) | mean abs (%) |\n"
-      << "|---|---|---|---|---|---|---|---|---|---|\n";
+         "| std (m) | mean abs (m) | magnitude error mean (%) | mean abs (%) | ci95 mean (m) "
+         "| truth within ci95 |\n"
+      << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& r : agg["table"]) {
         s << "| " << r["leak"].get<std::string>() << " | " << cell(r["position_m"], "%.1f") << " | "
           << r["detected"].get<int>() << "/" << r["cases"].get<int>() << " | "
@@ -309,7 +323,12 @@ std::string markdown_table(const nlohmann::json& agg) {
           << cell(r["position_error_std_m"], "%.2f") << " | "
           << cell(r["position_abs_error_mean_m"], "%.2f") << " | "
           << cell(r["magnitude_error_mean_pct"], "%+.2f") << " | "
-          << cell(r["magnitude_abs_error_mean_pct"], "%.2f") << " |\n";
+          << cell(r["magnitude_abs_error_mean_pct"], "%.2f") << " | "
+          << cell(r["ci95_mean_m"], "%.2f") << " | "
+          << (r["ci95_coverage"].is_null() ? std::string("–")
+                                           : std::to_string(r["ci95_covered"].get<int>()) + "/" +
+                                                 std::to_string(r["isolated"].get<int>()))
+          << " |\n";
     }
     s << "\nFalse alarms: " << agg["false_alarms"].get<int>() << " in "
       << cell(agg["leak_free_s"].get<double>() / 3600.0, "%.1f") << " h of leak-free operation ("

@@ -24,6 +24,7 @@ struct RunSummary {
     std::optional<double> position_m;  ///< window mean, when a leak was isolated
     std::optional<double> position_std_m;
     std::optional<double> position_real_m;
+    std::optional<double> position_ci95_m;  ///< 95 % half-width (steady_state isolation only)
     std::optional<double> leak_flow_m3s;
     std::optional<double> friction_frozen;
     core::EngineState final_state = core::EngineState::starting;

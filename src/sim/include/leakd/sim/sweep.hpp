@@ -63,7 +63,8 @@ std::vector<CaseResult> run_sweep(const common::Config& config, const plant::Sce
 nlohmann::json case_json(const CaseResult& r);
 
 /// Per leak size and position: cases, detection rate, false alarms, delay p50/p95, position
-/// error mean/std/mean |e|, magnitude error; and the false alarms per simulated leak-free day.
+/// error mean/std/mean |e|, magnitude error, the mean 95 % half-width and how many isolated cases
+/// have the truth within it; and the false alarms per simulated leak-free day.
 nlohmann::json aggregate(const std::vector<CaseResult>& results);
 
 /// The aggregate as a Markdown table (README, docs/accuracy.md).
