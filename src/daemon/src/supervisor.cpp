@@ -543,10 +543,14 @@ void Supervisor::handle_line(ClientConnection& c, const std::string& line) {
                 topics.push_back(
                     std::string(protocol::topic_name(static_cast<protocol::Topic>(i))));
         send(c, protocol::reply_ok(req.id, {{"topics", topics}, {"decimation", c.decimation}}));
-        // A new subscriber of `state` learns the current one at once.
-        if ((sub->topics & protocol::bit(protocol::Topic::state)) && have_latest_)
-            send(c, protocol::state_event(latest_.estimate.state, latest_.estimate.state,
-                                          "subscribed"));
+        // A new subscriber of `state` learns the current one at once: before the first
+        // snapshot is in, that is the engine's first state, and the transition out of it
+        // follows as an event.
+        if (sub->topics & protocol::bit(protocol::Topic::state)) {
+            const core::EngineState now =
+                have_latest_ ? latest_.estimate.state : core::EngineState::starting;
+            send(c, protocol::state_event(now, now, "subscribed"));
+        }
     } else if (auto* un = std::get_if<protocol::UnsubscribeCommand>(&req.command)) {
         c.topics &= ~un->topics;
         send(c, protocol::reply_ok(req.id));
