@@ -34,10 +34,10 @@ detector:
   fault_recovery_s: 30.0      # warm-up after a failed signal is good again
   learning:                   # beyond the paper: learnt while MONITORING, frozen at the alarm
     enabled: true             # false (and friction_law scalar, isolation exact): the paper's scheme
-    time_constant_s: 300.0    # exponential window of the leak-free statistics
+    time_constant_s: 3600.0   # exponential window of the leak-free statistics (a plain mean for the first hour)
     delay_s: 60.0             # they lag the data by this: a leak's onset is never learnt
     min_s: 60.0               # and are used after this much leak-free data
-    correlation_s: 30.0       # correlation time of f-hat, for the uncertainty of its mean
+    correlation_s: 60.0       # correlation time of the learnt friction, for the uncertainty of its mean
     flow_offset: true         # learn and remove the meters' differential offset
     adaptive_threshold: true  # a = min(threshold_floor, mean(Phi) - k std(Phi)): guideline 1 on line
     threshold_floor: -1.0e-9  # never more sensitive than this; correlation.threshold until learnt
@@ -58,7 +58,7 @@ detector:
     steady:                   # steady_state: transients are left out
       max_head_rate_ms: 0.02  # a filtered head changing faster is a transient
       holdoff_s: 15.0         # and this long after one
-      batch_s: 10.0           # batch means for the confidence interval
+      batch_s: 60.0           # batch means for the confidence interval: longer than the noise correlation
   magnitude:
     window_samples: 200       # n_w of (20)
   friction:

@@ -40,7 +40,10 @@ INSTANTIATE_TEST_SUITE_P(Plants, Targets,
                                          "config/scenarios/robustness/noise-x0.5.yaml",
                                          "config/scenarios/robustness/roughness-0.01mm.yaml",
                                          "config/scenarios/robustness/roughness-0.1mm.yaml",
-                                         "config/scenarios/robustness/pump-and-outlet.yaml"));
+                                         "config/scenarios/robustness/pump-and-outlet.yaml",
+                                         // three times the noise needs more data than
+                                         // experiment 1's (docs/accuracy.md §3)
+                                         "config/scenarios/robustness/noise-x3-long.yaml"));
 
 TEST(LeakFreeDay, NoAlarmInADayOfOperatingPointChanges) {
     const common::Config config = test::sim_config();

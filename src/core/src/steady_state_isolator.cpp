@@ -18,13 +18,35 @@ void SteadyStateIsolator::start(const FrictionLaw& law, double flow_offset_m3s,
     active_ = true;
     holdoff_left_ = 0;
     have_prev_ = false;
-    s_aa_ = s_ah_ = s_af_ = 0.0;
+    closed_ = {};
     used_ = 0;
-    b_aa_ = b_ah_ = b_af_ = 0.0;
+    b_a_ = b_h_ = b_f_ = 0.0;
     b_n_ = batches_ = 0;
     batch_mean_ = batch_m2_ = 0.0;
-    seg_sum_ = 0.0;
+    seg_a_ = seg_h_ = seg_f_ = seg_sum_ = 0.0;
     seg_n_ = 0;
+}
+
+void SteadyStateIsolator::close_segment() {
+    if (seg_n_ > 0) {
+        const double n = static_cast<double>(seg_n_);
+        closed_.aa += seg_a_ * seg_a_ / n;
+        closed_.ah += seg_a_ * seg_h_ / n;
+        closed_.af += seg_a_ * seg_f_ / n;
+    }
+    seg_a_ = seg_h_ = seg_f_ = seg_sum_ = 0.0;
+    seg_n_ = 0;
+}
+
+SteadyStateIsolator::Sums SteadyStateIsolator::sums() const {
+    Sums s = closed_;
+    if (seg_n_ > 0) {
+        const double n = static_cast<double>(seg_n_);
+        s.aa += seg_a_ * seg_a_ / n;
+        s.ah += seg_a_ * seg_h_ / n;
+        s.af += seg_a_ * seg_f_ / n;
+    }
+    return s;
 }
 
 void SteadyStateIsolator::add(double q_in, double q_out, double h_in, double h_out) {
@@ -37,8 +59,7 @@ void SteadyStateIsolator::add(double q_in, double q_out, double h_in, double h_o
     have_prev_ = true;
     if (transient) {
         holdoff_left_ = holdoff_samples_;
-        seg_sum_ = 0.0;
-        seg_n_ = 0;
+        close_segment();
         return;
     }
     if (holdoff_left_ > 0) {
@@ -52,22 +73,23 @@ void SteadyStateIsolator::add(double q_in, double q_out, double h_in, double h_o
     const double f_out = p_.k_s2_m5 * law_(qo) * qo * std::abs(qo);
     const double a = f_in - f_out;
     const double dh = h_in - h_out;
-    s_aa_ += a * a;
-    s_ah_ += a * dh;
-    s_af_ += a * f_out;
+    seg_a_ += a;
+    seg_h_ += dh;
+    seg_f_ += f_out;
     ++used_;
-    b_aa_ += a * a;
-    b_ah_ += a * dh;
-    b_af_ += a * f_out;
+    b_a_ += a;
+    b_h_ += dh;
+    b_f_ += f_out;
     if (++b_n_ == batch_samples_) {
-        if (b_aa_ > 0.0) {
-            const double z = (b_ah_ - p_.length_m * b_af_) / b_aa_;
+        if (b_a_ > 0.0) {
+            // The batch's ratio of means (no errors-in-variables bias either).
+            const double z = (b_h_ - p_.length_m * b_f_) / b_a_;
             ++batches_;
             const double d = z - batch_mean_;
             batch_mean_ += d / static_cast<double>(batches_);
             batch_m2_ += d * (z - batch_mean_);
         }
-        b_aa_ = b_ah_ = b_af_ = 0.0;
+        b_a_ = b_h_ = b_f_ = 0.0;
         b_n_ = 0;
     }
     seg_sum_ += qi - qo;
@@ -75,19 +97,21 @@ void SteadyStateIsolator::add(double q_in, double q_out, double h_in, double h_o
 }
 
 double SteadyStateIsolator::position() const {
-    if (!(s_aa_ > 0.0)) return std::numeric_limits<double>::quiet_NaN();
-    return (s_ah_ - p_.length_m * s_af_) / s_aa_;
+    const Sums s = sums();
+    if (!(s.aa > 0.0)) return std::numeric_limits<double>::quiet_NaN();
+    return (s.ah - p_.length_m * s.af) / s.aa;
 }
 
 double SteadyStateIsolator::ci95() const {
-    if (!(s_aa_ > 0.0)) return std::numeric_limits<double>::quiet_NaN();
+    const Sums s = sums();
+    if (!(s.aa > 0.0)) return std::numeric_limits<double>::quiet_NaN();
     // Noise: the spread of the batch positions over √(number of batches).
     double noise = std::numeric_limits<double>::infinity();
     if (batches_ >= 2)
         noise = std::sqrt(batch_m2_ / static_cast<double>(batches_ - 1)) /
                 std::sqrt(static_cast<double>(batches_));
     // The law's level s multiplies f everywhere: z(s) = (S_ah/s − Z·S_af)/S_aa, dz/ds = −S_ah/S_aa.
-    const double law = std::abs(s_ah_ / s_aa_) * law_std_;
+    const double law = std::abs(s.ah / s.aa) * law_std_;
     return 1.96 * std::sqrt(noise * noise + law * law);
 }
 

@@ -133,6 +133,25 @@ TEST(SteadyStateIsolator, OperatingPointChangesAndOffsetsAreHandled) {
     EXPECT_EQ(iso.samples(), 400u + 400u - 128u);  // 15 s hold-off = 128 samples
 }
 
+TEST(SteadyStateIsolator, FlowNoiseDoesNotPullThePositionTowardsTheMiddle) {
+    // White flow noise of 30 % of the leak flow per sample and meter, one long steady segment.
+    // A least-squares fit of the raw samples converges to (z·a² + Z·σ²)/(a² + 2σ²) with
+    // σ/a = 0.3 (errors in variables): 75 m → 70.0 m, 10 m → 15.0 m. The segment's means carry
+    // the noise of a mean only.
+    FrictionLaw law = FrictionLaw::constant_f(0.021);
+    for (const double z : {10.0, 75.0}) {
+        core::SteadyStateIsolator iso(isolator_params());
+        iso.start(law, 0.0, 0.0);
+        const Profile p = leaking(law, z, 0.0049, 1e-4, 4.8);
+        std::mt19937_64 rng(11);
+        std::normal_distribution<double> noise(0.0, 3e-5);
+        for (int k = 0; k < 200000; ++k)
+            iso.add(p.q_in + noise(rng), p.q_out + noise(rng), p.h_in, p.h_out);
+        // The noise of the mean: 85 m·σ/(Q_L·√n) ≈ 0.06 m per meter; 4σ.
+        EXPECT_NEAR(iso.position(), z, 0.3) << "z = " << z;
+    }
+}
+
 TEST(SteadyStateIsolator, ConfidenceIntervalShrinksWithData) {
     FrictionLaw law = FrictionLaw::constant_f(0.021);
     core::SteadyStateIsolator iso(isolator_params());

@@ -38,7 +38,7 @@ struct EngineConfig {
     // steady_state isolation: transients and the hold-off after them are left out
     double steady_max_head_rate_ms = 0.02;
     double steady_holdoff_s = 15.0;
-    double steady_batch_s = 10.0;
+    double steady_batch_s = 60.0;
 
     // magnitude (20)
     int magnitude_window = 200;  ///< n_w
@@ -53,12 +53,12 @@ struct EngineConfig {
 
     // learning while leak-free (docs/algorithm.md, "Learning"); frozen at the alarm
     bool learning = false;
-    double learning_time_constant_s = 120.0;
+    double learning_time_constant_s = 3600.0;
     double learning_delay_s = 60.0;  ///< data reaches the statistics this much later
     double learning_min_s = 60.0;    ///< they are used after this much leak-free data
     double learning_shape_time_constant_s =
         60.0;                              ///< the recent operating point, for the law's shape
-    double learning_correlation_s = 30.0;  ///< correlation time of f̂, for f̄'s uncertainty
+    double learning_correlation_s = 60.0;  ///< correlation time of f̂, for f̄'s uncertainty
     bool learn_flow_offset = true;         ///< remove the meters' differential offset
     /// a = min(threshold_floor, mean(Φ) − k·std(Φ)) once the learner has a time constant of
     /// data (`threshold` until then): guideline 1 on line, never more sensitive than the floor.

@@ -3,9 +3,14 @@
 // the flow (docs/algorithm.md, "Steady-state isolation"):
 //   Hin − Hout = K·[ z·F(Qin) + (Z − z)·F(Qout) ],   F(Q) = f(Q)·Q|Q|,   K = 1/(2gDA²)
 // i.e. z·a = b with a = K·(F(Qin) − F(Qout)) and b = (Hin − Hout) − K·Z·F(Qout). Every steady
-// sample after the leak has settled gives one such equation; z is their least-squares solution,
-// so operating-point changes after the alarm are handled sample by sample. Its uncertainty comes
-// from batch means of the same sums (noise) and from the friction law's uncertainty.
+// sample after the leak has settled gives one such equation. The samples are averaged over each
+// steady segment (between transients) first, and z is the least-squares solution of the segment
+// means, weighted by their lengths: a least-squares fit of the raw samples would be biased
+// towards the pipe's middle by the flow noise in a (errors in variables: the bias is
+// (Z − 2z)·var(a)/a², −0.4 m at 75 m for a 1 % leak with three times the prototype's noise),
+// whereas a segment's mean carries the noise of the mean only. So operating-point changes after
+// the alarm are more segments. Its uncertainty comes from batch ratios (noise) and from the
+// friction law's uncertainty.
 // Allocation-free.
 
 #include <cmath>
@@ -61,15 +66,25 @@ class SteadyStateIsolator {
     std::size_t holdoff_left_ = 0;
     bool have_prev_ = false;
     double prev_h_in_ = 0.0, prev_h_out_ = 0.0;
-    // Sums over all steady samples: S_aa = Σa², S_ah = Σa·ΔH, S_af = Σa·F_out·K (a at s = 1).
-    double s_aa_ = 0.0, s_ah_ = 0.0, s_af_ = 0.0;
+    /// Closes the current segment into the totals.
+    void close_segment();
+    struct Sums {
+        double aa = 0.0, ah = 0.0, af = 0.0;
+    };
+    /// The totals with the current segment included.
+    [[nodiscard]] Sums sums() const;
+
+    // Over the closed segments, each term n·ā·x̄ = (Σa)(Σx)/n: S_aa (x = a), S_ah (x = ΔH),
+    // S_af (x = K·F_out), a at a law scale of 1.
+    Sums closed_;
     std::size_t used_ = 0;
     // The current batch and the statistics of the batch positions (Welford).
-    double b_aa_ = 0.0, b_ah_ = 0.0, b_af_ = 0.0;
+    double b_a_ = 0.0, b_h_ = 0.0, b_f_ = 0.0;
     std::size_t b_n_ = 0;
     std::size_t batches_ = 0;
     double batch_mean_ = 0.0, batch_m2_ = 0.0;
-    // The current steady segment's leak flow.
+    // The current steady segment: Σa, ΔH, K·F_out and the leak flow.
+    double seg_a_ = 0.0, seg_h_ = 0.0, seg_f_ = 0.0;
     double seg_sum_ = 0.0;
     std::size_t seg_n_ = 0;
 };
