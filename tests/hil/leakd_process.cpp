@@ -1,6 +1,7 @@
 #include "leakd_process.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -158,10 +159,16 @@ Client::Client(const std::string& socket_path) {
     sockaddr_un a{};
     a.sun_family = AF_UNIX;
     std::strncpy(a.sun_path, socket_path.c_str(), sizeof a.sun_path - 1);
-    if (::connect(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-        ::close(fd_);
-        fd_ = -1;
-        return;
+    // The socket file appears at bind(), a moment before listen(): refused until then (a
+    // sanitizer build widens the moment).
+    const auto end = after(10.0);
+    while (::connect(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+        if (errno != ECONNREFUSED || std::chrono::steady_clock::now() > end) {
+            ::close(fd_);
+            fd_ = -1;
+            return;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     hello_ = next(10.0);
 }

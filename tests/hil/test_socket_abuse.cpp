@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -174,9 +175,15 @@ class Client {
         sockaddr_un a{};
         a.sun_family = AF_UNIX;
         path.copy(a.sun_path, sizeof a.sun_path - 1);
-        if (::connect(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-            ::close(fd_);
-            fd_ = -1;
+        // Refused only in the moment between the daemon's bind() and listen().
+        const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+        while (::connect(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+            if (errno != ECONNREFUSED || std::chrono::steady_clock::now() > end) {
+                ::close(fd_);
+                fd_ = -1;
+                return;
+            }
+            std::this_thread::sleep_for(std::chrono::milliseconds(10));
         }
     }
     ~Client() {

@@ -37,6 +37,15 @@ std::string g(double v, const char* format = "%.4g") {
     return std::isfinite(v) ? f(format, v) : "-";
 }
 
+/// The position's uncertainty as an operator reads it: the 95 % confidence half-width when the
+/// isolation has one (steady_state, after two batches of steady data), else the spread of the
+/// running estimate, named as such.
+std::string uncertainty(const json& j) {
+    const double ci = num(j, "position_ci95_m");
+    if (std::isfinite(ci)) return f("+- %.2f m (95 %%)", ci);
+    return f("spread %.2f m", num(j, "position_std_m"));
+}
+
 std::string row(const char* label, const std::string& text) {
     return f("%-13s", label) + text + "\n";
 }
@@ -85,9 +94,9 @@ std::string status_table(const json& s) {
                              g(num(det, "friction"), "%.5f").c_str(), frozen ? " (frozen)" : ""));
     const json& iso = s.value("isolation", json());
     if (iso.is_object()) {
-        std::string t = f("%.2f m equivalent (%.2f m real) +- %.2f m, leak %s%s",
-                          num(iso, "position_m"), num(iso, "position_real_m"),
-                          num(iso, "position_std_m"), lps(num(iso, "leak_flow_m3s")).c_str(),
+        std::string t = f("%.2f m equivalent (%.2f m real) %s, leak %s%s", num(iso, "position_m"),
+                          num(iso, "position_real_m"), uncertainty(iso).c_str(),
+                          lps(num(iso, "leak_flow_m3s")).c_str(),
                           iso.value("settled", false) ? "" : " (settling)");
         if (iso.contains("nearest_valve"))
             t += f(", nearest valve %s (%+.2f m)", str(iso["nearest_valve"], "name").c_str(),
@@ -162,8 +171,8 @@ std::string event_line(const json& m) {
         return f(">> t %9.1f s  LEAK ALARM: phi %.3g below %.3g; friction frozen at %.5f", t,
                  num(m, "phi"), num(m, "threshold"), num(m, "friction_frozen"));
     if (type == "isolation")
-        return f(">> t %9.1f s  ISOLATED: %.2f m equivalent (%.2f m real) +- %.2f m, leak %s", t,
-                 num(m, "position_m"), num(m, "position_real_m"), num(m, "position_std_m"),
+        return f(">> t %9.1f s  ISOLATED: %.2f m equivalent (%.2f m real) %s, leak %s", t,
+                 num(m, "position_m"), num(m, "position_real_m"), uncertainty(m).c_str(),
                  lps(num(m, "leak_flow_m3s")).c_str());
     if (type == "state" && str(m, "previous") == str(m, "state"))
         return f(">> t %9.1f s  state %s (%s)", t, str(m, "state").c_str(),

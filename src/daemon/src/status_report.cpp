@@ -82,6 +82,7 @@ json status_report(const StatusSources& s, bool with_histograms) {
     if (std::isfinite(e.position_mean_m)) {
         json iso = {{"position_m", e.position_mean_m},
                     {"position_std_m", number(e.position_std_m)},
+                    {"position_ci95_m", number(e.position_ci95_m)},
                     {"position_real_m", number(e.position_real_m)},
                     {"leak_flow_m3s", number(e.leak_flow_m3s)},
                     {"leak_flow_balance_m3s", number(e.leak_flow_balance_m3s)},
