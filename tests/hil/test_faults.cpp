@@ -270,9 +270,13 @@ TEST_P(FaultsSignal, BeforeAndDuringALeak) {
     EXPECT_DOUBLE_EQ(st["alarm"]["alarm_t_s"].get<double>(), alarm_t);
 
     // Monitoring resumes after the first fault; after the second the alarm state returns.
-    bool monitoring_again = false, alarm_state_again = false;
+    // One-sample spikes are bridged (detector.max_gap_samples): the state need not leave
+    // MONITORING or the alarm state at all, and only a run of spikes longer than the bridge is
+    // a fault, after which the same holds as for the other kinds.
+    bool monitoring_again = false, alarm_state_again = false, faulted1 = false, faulted2 = false;
     for (const auto& e : of_type(ev, "state")) {
         const double t = e["t_s"].get<double>();
+        if (e["state"] == "FAULT") (t < leak ? faulted1 : faulted2) = true;
         if (t > fault1 && t < leak && e["state"] == "MONITORING" && e["previous"] == "STARTING")
             monitoring_again = true;
         if (t > fault2) {
@@ -282,12 +286,23 @@ TEST_P(FaultsSignal, BeforeAndDuringALeak) {
                 alarm_state_again = true;
         }
     }
-    EXPECT_TRUE(monitoring_again) << "MONITORING did not resume after the first fault";
-    EXPECT_TRUE(alarm_state_again) << "the alarm state did not return after the second fault";
+    const bool bridged = p.kind == "spike";
+    if (!bridged) {
+        EXPECT_TRUE(faulted1) << "no FAULT state for the first fault";
+        EXPECT_TRUE(faulted2) << "no FAULT state for the second fault";
+    }
+    if (faulted1) {
+        EXPECT_TRUE(monitoring_again) << "MONITORING did not resume after the first fault";
+    }
+    if (faulted2) {
+        EXPECT_TRUE(alarm_state_again) << "the alarm state did not return after the second fault";
+    }
     EXPECT_THAT(st["state"].get<std::string>(), testing::AnyOf("LEAK", "ISOLATED"));
-    figures("signal %s %s: %zu fault events, alarm at %.2f s (leak at %.0f s), final %s",
-            p.kind.c_str(), p.channel.c_str(), of_type(ev, "fault").size(), alarm_t, leak,
-            st["state"].get<std::string>().c_str());
+    figures(
+        "signal %s %s: %zu fault events, FAULT state %s/%s, alarm at %.2f s (leak at %.0f s), "
+        "final %s",
+        p.kind.c_str(), p.channel.c_str(), of_type(ev, "fault").size(), faulted1 ? "yes" : "no",
+        faulted2 ? "yes" : "no", alarm_t, leak, st["state"].get<std::string>().c_str());
 }
 
 INSTANTIATE_TEST_SUITE_P(EachKindOnEachChannel, FaultsSignal, testing::ValuesIn(signal_cases()),
@@ -426,10 +441,24 @@ TEST_P(FaultsDaq, LoopKeepsItsPeriodOutputsSafeAfterTheCountAndRecovery) {
     if (rows > 0) {
         EXPECT_EQ(csv.at(rows - 1, "outputs"), "none");
     }
-    // every_50th fails more often than the warm-up after a failed sample lasts.
-    // (From the recording: the status comes later, and "single" fails again at cycle 3401.)
-    if (p.name != "every_50th" && rows > 0) {
+    // Monitoring at the end, from the recording (the status comes later, and "single" fails
+    // again at cycle 3401). A failed read now and then is bridged (detector.max_gap_samples):
+    // "single" and "every_50th" never leave MONITORING once in it.
+    if (rows > 0) {
         EXPECT_EQ(csv.at(rows - 1, "state"), "MONITORING");
+    }
+    if (p.safe_reason.empty()) {
+        bool monitoring = false;
+        for (std::size_t r = 0; r < rows; ++r) {
+            const std::string& state = csv.at(r, "state");
+            if (state == "MONITORING") monitoring = true;
+            if (monitoring) {
+                ASSERT_EQ(state, "MONITORING") << "cycle " << r
+                                               << ": a failed read now and then "
+                                                  "must not stop the detector";
+            }
+        }
+        EXPECT_TRUE(monitoring);
     }
     EXPECT_TRUE(of_type(c.events(), "alarm").empty()) << "no leak in this scenario";
     figures("daq %s: %llu failed rows of %zu, %llu failed reads, safe %lld..%lld, %d episodes",

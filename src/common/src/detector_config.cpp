@@ -29,6 +29,7 @@ void load_detector_section(YamlMap d, core::EngineConfig& e) {
     e.filter_alpha = d.number("filter_alpha", Range{0.0, 1.0, false, true});
     e.startup_s = d.number("startup_s", Range::non_negative());
     e.fault_recovery_s = d.number("fault_recovery_s", Range::non_negative());
+    e.max_gap_samples = static_cast<int>(d.integer("max_gap_samples", e.max_gap_samples, 0, 100));
 
     YamlMap corr = d.map("correlation");
     e.correlation_lambda = corr.number("lambda", Range::open_unit());

@@ -83,7 +83,41 @@ Estimate Engine::step(const Sample& s) {
     e.fault_mask = mask;
     if (mask != fault_mask_ && (mask != 0 && fault_mask_ != 0)) e.events |= event::fault_change;
 
-    if (mask != 0) {
+    // A short gap (a failed read, a one-sample spike) is bridged with the last good values: the
+    // observer keeps its time grid and nothing restarts, where a fault would cost the
+    // fault_recovery_s warm-up (a board failing one read in fifty would never decide again).
+    // Bridged samples are neither learnt nor used for the position.
+    Sample held;
+    const Sample* in = &s;
+    const bool bridged = mask != 0 && started_ && have_good_ && state_ != EngineState::fault &&
+                         gap_run_ < config_.max_gap_samples;
+    if (bridged) {
+        ++gap_run_;
+        held = last_good_;
+        held.t_s = s.t_s;
+        for (std::size_t i = 0; i < channel_count; ++i)
+            if (e.status[i] == ChannelStatus::ok) {
+                const double v = s.value(static_cast<Channel>(i));
+                switch (static_cast<Channel>(i)) {
+                    case Channel::q_in:
+                        held.q_in_m3s = v;
+                        break;
+                    case Channel::q_out:
+                        held.q_out_m3s = v;
+                        break;
+                    case Channel::h_in:
+                        held.h_in_m = v;
+                        break;
+                    case Channel::h_out:
+                        held.h_out_m = v;
+                        break;
+                }
+            }
+        in = &held;
+        e.events |= event::gap_bridged;
+    }
+
+    if (mask != 0 && !bridged) {
         if (state_ != EngineState::fault) {
             state_before_fault_ = state_;
             state_ = EngineState::fault;
@@ -96,6 +130,11 @@ Estimate Engine::step(const Sample& s) {
         e.h_in_m = s.h_in_m;
         e.h_out_m = s.h_out_m;
     } else {
+        if (!bridged) {
+            gap_run_ = 0;
+            last_good_ = s;
+            have_good_ = true;
+        }
         if (!started_) {
             start(s);
         } else if (state_ == EngineState::fault) {
@@ -113,10 +152,10 @@ Estimate Engine::step(const Sample& s) {
         fault_mask_ = 0;
 
         // (31) fading-memory filters
-        const double q_in = filters_[0].update(s.q_in_m3s);
-        const double q_out = filters_[1].update(s.q_out_m3s);
-        const double h_in = filters_[2].update(s.h_in_m);
-        const double h_out = filters_[3].update(s.h_out_m);
+        const double q_in = filters_[0].update(in->q_in_m3s);
+        const double q_out = filters_[1].update(in->q_out_m3s);
+        const double h_in = filters_[2].update(in->h_in_m);
+        const double h_out = filters_[3].update(in->h_out_m);
 
         // (21)–(22) on x̂(k−1) and u(k), then the observer step (12) with f̂(k−1)
         const FrictionRegressors reg = observer_.regressors(h_in, h_out);
@@ -139,7 +178,7 @@ Estimate Engine::step(const Sample& s) {
         locator_.update(r_in - 0.5 * offset, r_out + 0.5 * offset, q_in_hat, q_out_hat);  // (19)
         magnitude_.push(r_in - r_out - offset);                                           // (20)
         balance_.push(q_in - q_out - offset);
-        if (state_ == EngineState::monitoring && config_.learning)
+        if (state_ == EngineState::monitoring && config_.learning && !bridged)
             learner_.add({q_in, q_out, h_in, h_out, friction_.value(), phi});
         if (config_.adaptive_threshold && !frozen_) {
             const LearntState l = learner_.state();
@@ -156,14 +195,15 @@ Estimate Engine::step(const Sample& s) {
                 if (warmup_left_ == 0) state_ = EngineState::monitoring;
                 break;
             case EngineState::monitoring:
-                if (phi < threshold_) {
+                // No decision from a bridged sample: Φ has it, the next good sample decides.
+                if (phi < threshold_ && !bridged) {
                     raise_alarm(s.t_s);
                     e.events |= event::alarm;
                 }
                 break;
             case EngineState::leak:
             case EngineState::isolated:
-                if (deciding && k_ > isolate_from_) {
+                if (deciding && k_ > isolate_from_ && !bridged) {
                     double z = 0.0;
                     if (config_.isolation_method == IsolationMethod::steady_state) {
                         steady_.add(q_in, q_out, h_in, h_out);

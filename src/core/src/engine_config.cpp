@@ -51,6 +51,7 @@ DerivedPipe validate(const EngineConfig& c) {
     in_half_open_unit(c.filter_alpha, "detector.filter_alpha");
     in_open_unit(c.correlation_lambda, "detector.correlation.lambda");
     count_at_least(c.correlation_shifts, 0, "detector.correlation.shifts");
+    count_at_least(c.max_gap_samples, 0, "detector.max_gap_samples");
     if (!(c.threshold < 0.0))
         fail("detector.correlation.threshold", c.threshold, "it must be negative");
     in_open_unit(c.isolation_mu, "detector.isolation.mu");

@@ -70,9 +70,15 @@ TEST(Engine, LeakGoesThroughLeakToIsolated) {
 TEST(Engine, FailedChannelMeansFaultAndNoAlarm) {
     Rig r;
     r.feed(r.q, r.q, 200);
-    // A leak's data, but h_out has failed: no decision may come from it.
-    auto e = r.feed(r.q + 6e-5, r.q - 4e-5, 1, 3);
+    // A leak's data, but h_out has failed: no decision may come from it. The first
+    // max_gap_samples are bridged, the next is a fault.
+    auto e = r.feed(r.q + 6e-5, r.q - 4e-5, r.cfg.max_gap_samples, 3);
+    EXPECT_EQ(e.state, EngineState::monitoring);
+    EXPECT_TRUE(e.events & core::event::gap_bridged);
+    EXPECT_EQ(e.events & core::event::alarm, 0u);
+    e = r.feed(r.q + 6e-5, r.q - 4e-5, 1, 3);
     EXPECT_EQ(e.state, EngineState::fault);
+    EXPECT_FALSE(e.events & core::event::gap_bridged);
     EXPECT_TRUE(e.events & core::event::fault_begin);
     EXPECT_EQ(e.fault_mask, 1u << 3);
     EXPECT_EQ(e.status[3], core::ChannelStatus::open_loop);
@@ -87,6 +93,58 @@ TEST(Engine, FailedChannelMeansFaultAndNoAlarm) {
     EXPECT_EQ(e.state, EngineState::starting);
     e = r.feed(r.q, r.q, 60);
     EXPECT_EQ(e.state, EngineState::monitoring);
+}
+
+TEST(Engine, AFailedReadIsBridgedWithTheLastGoodValues) {
+    Rig r;
+    r.feed(r.q, r.q, 200);
+    ASSERT_EQ(
+        r.engine.step(test::steady_sample(r.k++ * r.cfg.sample_period_s, r.q, r.q, 5.0, 2.0)).state,
+        EngineState::monitoring);
+    // One read failed: every channel marked, the values garbage.
+    auto s = test::steady_sample(r.k++ * r.cfg.sample_period_s, 0.0, 0.0, 0.0, 0.0);
+    s.status.fill(core::ChannelStatus::daq_error);
+    auto e = r.engine.step(s);
+    EXPECT_EQ(e.state, EngineState::monitoring);
+    EXPECT_TRUE(e.events & core::event::gap_bridged);
+    EXPECT_FALSE(e.events & core::event::fault_begin);
+    EXPECT_EQ(e.fault_mask, 0x0fu);  // reported as it is
+    EXPECT_EQ(e.status[0], core::ChannelStatus::daq_error);
+    // The observer saw the held values, not the zeros: the residuals stay near zero.
+    EXPECT_NEAR(e.r_in_m3s, 0.0, 1e-5);
+    EXPECT_NEAR(e.h_out_m, 2.0, 1e-3);
+    e = r.feed(r.q, r.q, 1);
+    EXPECT_EQ(e.state, EngineState::monitoring);
+    EXPECT_FALSE(e.events & core::event::fault_end);
+}
+
+TEST(Engine, OneReadInFiftyFailingNeverStopsTheDetector) {
+    Rig r;
+    r.feed(r.q, r.q, 200);
+    for (int i = 0; i < 2000; ++i) {
+        auto s = test::steady_sample(r.k++ * r.cfg.sample_period_s, r.q, r.q, 5.0, 2.0);
+        if (i % 50 == 49) s.status.fill(core::ChannelStatus::daq_error);
+        const auto e = r.engine.step(s);
+        ASSERT_EQ(e.state, EngineState::monitoring) << "sample " << i;
+    }
+    // And a leak is still found.
+    auto e = r.feed(r.q + 6e-5, r.q - 4e-5, 300);
+    EXPECT_TRUE(e.state == EngineState::leak || e.state == EngineState::isolated);
+}
+
+TEST(Engine, WithoutBridgingEveryFailedSampleIsAFault) {
+    Rig r;
+    r.cfg.max_gap_samples = 0;
+    core::Engine engine{r.cfg};
+    core::Estimate e;
+    for (int k = 0; k < 200; ++k)
+        e = engine.step(test::steady_sample(k * r.cfg.sample_period_s, r.q, r.q, 5.0, 2.0));
+    ASSERT_EQ(e.state, EngineState::monitoring);
+    auto s = test::steady_sample(200 * r.cfg.sample_period_s, r.q, r.q, 5.0, 2.0);
+    s.status[1] = core::ChannelStatus::daq_error;
+    e = engine.step(s);
+    EXPECT_EQ(e.state, EngineState::fault);
+    EXPECT_TRUE(e.events & core::event::fault_begin);
 }
 
 TEST(Engine, AlarmRaisedBeforeAFaultIsKept) {

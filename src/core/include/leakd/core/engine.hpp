@@ -91,6 +91,10 @@ class Engine {
     std::uint64_t warmup_left_ = 0;   ///< samples until STARTING ends, or decisions resume
     std::uint64_t isolate_from_ = 0;  ///< sample index from which positions are estimated
     std::uint8_t fault_mask_ = 0;
+    // The last sample whose channels were all good, and the failed samples bridged since.
+    Sample last_good_{};
+    bool have_good_ = false;
+    int gap_run_ = 0;
     std::uint32_t pending_events_ = 0;  ///< from ack/rearm, reported with the next sample
     EngineState last_reported_ = EngineState::starting;
 };

@@ -74,6 +74,9 @@ struct EngineConfig {
     // states
     double startup_s = 60.0;         ///< STARTING: observer and filters warm up, no alarm
     double fault_recovery_s = 30.0;  ///< after a fault clears: warm-up before decisions resume
+    /// A failed sample (a read error, a spike) at most this many in a row is bridged with the
+    /// last good values instead of a fault and its warm-up; 0: every failed sample is a fault.
+    int max_gap_samples = 2;
 
     std::array<SignalCheckParams, channel_count> checks{};  ///< per channel, Channel order
 };

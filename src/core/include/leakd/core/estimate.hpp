@@ -25,6 +25,7 @@ inline constexpr std::uint32_t fault_end = 1u << 4;     ///< all channels good a
 inline constexpr std::uint32_t fault_change = 1u << 5;  ///< the set of failed channels changed
 inline constexpr std::uint32_t acknowledged = 1u << 6;
 inline constexpr std::uint32_t rearmed = 1u << 7;
+inline constexpr std::uint32_t gap_bridged = 1u << 8;  ///< a failed sample held over, no fault
 }  // namespace event
 
 struct Estimate {
