@@ -42,8 +42,8 @@ RecordingFormat::RecordingFormat(std::vector<std::string> valves) : valves_(std:
     header_ +=
         ",q_in_filt_m3s,q_out_filt_m3s,h_in_filt_m,h_out_filt_m,q_in_hat_m3s,q_out_hat_m3s,"
         "r_in_m3s,r_out_m3s,phi,threshold,friction,friction_in,friction_out,friction_frozen,"
-        "state,k,position_m,position_mean_m,position_std_m,position_real_m,leak_flow_m3s,"
-        "leak_flow_balance_m3s";
+        "state,k,position_m,position_mean_m,position_std_m,position_ci95_m,position_real_m,"
+        "leak_flow_m3s,leak_flow_balance_m3s";
     for (const auto& v : valves_)
         header_ += ",valve_" + v + "_percent";
     header_ += '\n';
@@ -71,8 +71,8 @@ void RecordingFormat::append_row(const core::Sample& s, std::span<const double> 
         put(out, v, 10);
     put(out, core::state_name(e.state));
     put(out, e.sample_index);
-    for (double v : {e.position_m, e.position_mean_m, e.position_std_m, e.position_real_m,
-                     e.leak_flow_m3s, e.leak_flow_balance_m3s})
+    for (double v : {e.position_m, e.position_mean_m, e.position_std_m, e.position_ci95_m,
+                     e.position_real_m, e.leak_flow_m3s, e.leak_flow_balance_m3s})
         put(out, v, 10);
     for (std::size_t i = 0; i < valves_.size(); ++i)
         put(out, i < valve_percent.size() ? valve_percent[i] : NAN, 6);
