@@ -17,6 +17,8 @@
 #include <thread>
 #include <unistd.h>
 
+#include "unix_connect.hpp"
+
 namespace leakd::hil {
 
 namespace {
@@ -155,21 +157,8 @@ json Leakd::status() const {
 }
 
 Client::Client(const std::string& socket_path) {
-    fd_ = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
-    sockaddr_un a{};
-    a.sun_family = AF_UNIX;
-    std::strncpy(a.sun_path, socket_path.c_str(), sizeof a.sun_path - 1);
-    // The socket file appears at bind(), a moment before listen(): refused until then (a
-    // sanitizer build widens the moment).
-    const auto end = after(10.0);
-    while (::connect(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-        if (errno != ECONNREFUSED || std::chrono::steady_clock::now() > end) {
-            ::close(fd_);
-            fd_ = -1;
-            return;
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
+    fd_ = connect_unix(socket_path);
+    if (fd_ < 0) return;
     hello_ = next(10.0);
 }
 

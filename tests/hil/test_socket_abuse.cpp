@@ -36,6 +36,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "unix_connect.hpp"
+
 using json = nlohmann::json;
 using testing::HasSubstr;
 
@@ -170,22 +172,7 @@ class Leakd {
 /// One connection, blocking writes, lines read with a timeout.
 class Client {
   public:
-    explicit Client(const std::string& path) {
-        fd_ = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
-        sockaddr_un a{};
-        a.sun_family = AF_UNIX;
-        path.copy(a.sun_path, sizeof a.sun_path - 1);
-        // Refused only in the moment between the daemon's bind() and listen().
-        const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-        while (::connect(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-            if (errno != ECONNREFUSED || std::chrono::steady_clock::now() > end) {
-                ::close(fd_);
-                fd_ = -1;
-                return;
-            }
-            std::this_thread::sleep_for(std::chrono::milliseconds(10));
-        }
-    }
+    explicit Client(const std::string& path) { fd_ = leakd::hil::connect_unix(path); }
     ~Client() {
         if (fd_ >= 0) ::close(fd_);
     }

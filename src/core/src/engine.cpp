@@ -95,24 +95,10 @@ Estimate Engine::step(const Sample& s) {
         ++gap_run_;
         held = last_good_;
         held.t_s = s.t_s;
-        for (std::size_t i = 0; i < channel_count; ++i)
-            if (e.status[i] == ChannelStatus::ok) {
-                const double v = s.value(static_cast<Channel>(i));
-                switch (static_cast<Channel>(i)) {
-                    case Channel::q_in:
-                        held.q_in_m3s = v;
-                        break;
-                    case Channel::q_out:
-                        held.q_out_m3s = v;
-                        break;
-                    case Channel::h_in:
-                        held.h_in_m = v;
-                        break;
-                    case Channel::h_out:
-                        held.h_out_m = v;
-                        break;
-                }
-            }
+        for (std::size_t i = 0; i < channel_count; ++i) {
+            const auto c = static_cast<Channel>(i);
+            if (e.status[i] == ChannelStatus::ok) held.set(c, s.value(c));
+        }
         in = &held;
         e.events |= event::gap_bridged;
     }

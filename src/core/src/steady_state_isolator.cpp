@@ -27,17 +27,6 @@ void SteadyStateIsolator::start(const FrictionLaw& law, double flow_offset_m3s,
     seg_n_ = 0;
 }
 
-void SteadyStateIsolator::close_segment() {
-    if (seg_n_ > 0) {
-        const double n = static_cast<double>(seg_n_);
-        closed_.aa += seg_a_ * seg_a_ / n;
-        closed_.ah += seg_a_ * seg_h_ / n;
-        closed_.af += seg_a_ * seg_f_ / n;
-    }
-    seg_a_ = seg_h_ = seg_f_ = seg_sum_ = 0.0;
-    seg_n_ = 0;
-}
-
 SteadyStateIsolator::Sums SteadyStateIsolator::sums() const {
     Sums s = closed_;
     if (seg_n_ > 0) {
@@ -47,6 +36,12 @@ SteadyStateIsolator::Sums SteadyStateIsolator::sums() const {
         s.af += seg_a_ * seg_f_ / n;
     }
     return s;
+}
+
+void SteadyStateIsolator::close_segment() {
+    closed_ = sums();
+    seg_a_ = seg_h_ = seg_f_ = seg_sum_ = 0.0;
+    seg_n_ = 0;
 }
 
 void SteadyStateIsolator::add(double q_in, double q_out, double h_in, double h_out) {

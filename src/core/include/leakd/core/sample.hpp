@@ -52,6 +52,22 @@ struct Sample {
         }
         return 0.0;
     }
+    void set(Channel c, double v) {
+        switch (c) {
+            case Channel::q_in:
+                q_in_m3s = v;
+                return;
+            case Channel::q_out:
+                q_out_m3s = v;
+                return;
+            case Channel::h_in:
+                h_in_m = v;
+                return;
+            case Channel::h_out:
+                h_out_m = v;
+                return;
+        }
+    }
 };
 
 }  // namespace leakd::core
