@@ -5,6 +5,7 @@ add_library(leakd_core
   src/engine_config.cpp
   src/leak_free_learner.cpp
   src/steady_state_isolator.cpp
+  src/resolution_estimator.cpp
   src/steadiness_detector.cpp
   src/drifting_level_filter.cpp
   src/moc_observer.cpp

@@ -73,7 +73,7 @@ TEST(LeakFreeDay, NoAlarmWithThreeTimesTheNoise) {
         << "first false alarm at " << s.alarm_times_s.front() << " s";
 }
 
-// Issue 12 in reduced form (2 seeds; scripts/accuracy-report --part instruments has 5): one
+// Issue 12 in reduced form (3 seeds; scripts/accuracy-report --part instruments has 5): one
 // detector configuration on real instruments. The variants where the targets hold: 2 % leaks
 // within 1.0 m and 30 s, 1 % within 2.0 m and 60 s, every leak found, no false alarm.
 struct Instruments {
@@ -96,7 +96,7 @@ TEST_P(RealInstruments, TwoAndOnePercentLeaksAtThreePositions) {
     const auto& p = GetParam();
     const common::Config config =
         test::sim_config(p.temperatures ? temperature_inputs : std::vector<std::string>{});
-    const auto results = test::sweep(config, p.scenario, 2, {10.0, 42.0, 75.0}, "1%,2%");
+    const auto results = test::sweep(config, p.scenario, 3, {10.0, 42.0, 75.0}, "1%,2%");
     int covered = 0, isolated = 0;
     for (const auto& g : test::groups(results)) {
         SCOPED_TRACE(g.leak + " at " + std::to_string(g.position_m) + " m");
@@ -112,8 +112,8 @@ TEST_P(RealInstruments, TwoAndOnePercentLeaksAtThreePositions) {
         covered += g.covered();
         isolated += g.isolated();
     }
-    // The report's five seeds (30 cases) must reach 90 %; of these twelve, one in six may miss
-    // by chance (10 of 12 is still 93 % likely at a true 90 %).
+    // The report's five seeds (30 cases) must reach 90 %; of these eighteen, one in six may
+    // miss by chance (15 of 18 is still 90 % likely at a true 90 %).
     if (p.coverage) {
         EXPECT_GE(6 * covered, 5 * isolated) << covered << "/" << isolated;
     }
@@ -122,7 +122,7 @@ TEST_P(RealInstruments, TwoAndOnePercentLeaksAtThreePositions) {
 INSTANTIATE_TEST_SUITE_P(
     Plants, RealInstruments,
     testing::Values(Instruments{"config/scenarios/instruments/head-noise-0.02.yaml", false, true},
-                    Instruments{"config/scenarios/instruments/quantised.yaml", false, false},
+                    Instruments{"config/scenarios/instruments/quantised.yaml", false, true},
                     Instruments{"config/scenarios/instruments/held.yaml", false, true},
                     Instruments{"config/scenarios/instruments/damped-meters.yaml", false, true},
                     Instruments{"config/scenarios/instruments/warming.yaml", true, true}));

@@ -106,6 +106,11 @@ void load_detector_section(YamlMap d, core::EngineConfig& e) {
         e.learning_correlation_s =
             l->number("correlation_s", e.learning_correlation_s, Range::positive());
         e.learn_flow_offset = l->boolean("flow_offset", e.learn_flow_offset);
+        e.learning_level_trend =
+            l->choice<core::LevelTrend>("level_trend", e.learning_level_trend,
+                                        {{"off", core::LevelTrend::off},
+                                         {"widen", core::LevelTrend::widen},
+                                         {"extrapolate", core::LevelTrend::extrapolate}});
         e.adaptive_threshold = l->boolean("adaptive_threshold", e.adaptive_threshold);
         if (l->has("threshold_floor"))
             l->fail("threshold_floor",

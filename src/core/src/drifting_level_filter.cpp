@@ -35,6 +35,11 @@ double DriftingLevelFilter::q_of(std::size_t k) const {
     return m > 0.0 ? r_ / (p_.batch_s * m * m) : 0.0;
 }
 
+double DriftingLevelFilter::qs_of(std::size_t k) const {
+    const double m = trend_memories[k - memories.size()];
+    return r_ / (p_.batch_s * p_.batch_s * p_.batch_s * m * m * m * m);
+}
+
 void DriftingLevelFilter::close_batch() {
     const double y = sum_ / static_cast<double>(n_);
     const double t = sum_t_ / static_cast<double>(n_);
@@ -63,50 +68,112 @@ void DriftingLevelFilter::close_batch() {
 
     const double dt = batches_ == 1 ? 0.0 : std::max(0.0, t - t_last_);
     t_last_ = t;
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    const double r = std::max(r_, 1e-30);
     if (batches_ == 1) {
         // The first batch: its value, with a variance that the second batch replaces.
+        y_first_ = y;
         for (Candidate& c : c_)
-            c = {y, std::numeric_limits<double>::infinity(), 0.0};
+            c = {.x = y, .pxx = inf};
+        average();
         return;
     }
-    const double wl =
-        std::max(p_.batch_s / p_.time_constant_s, 1.0 / static_cast<double>(batches_));
-    const double r = std::max(r_, 1e-30);
-    for (std::size_t k = 0; k < c_.size(); ++k) {
+    const double wl = std::max(p_.batch_s / p_.time_constant_s,
+                               1.0 / static_cast<double>(std::max<std::size_t>(1, batches_ - 2)));
+    for (std::size_t k = 0; k < used_models(); ++k) {
         Candidate& c = c_[k];
-        const double prior =
-            std::isfinite(c.p) ? c.p + q_of(k) * dt : std::numeric_limits<double>::infinity();
-        if (!std::isfinite(prior)) {
-            c.x = 0.5 * (c.x + y);
-            c.p = 0.5 * r;
+        const bool trend = k >= memories.size();
+        if (!std::isfinite(c.pxx)) {
+            // The second batch: a random walk starts from the two batches' mean, a trend from
+            // the line through them (no prediction to score yet).
+            if (trend && dt > 0.0) {
+                c = {.x = y,
+                     .s = (y - y_first_) / dt,
+                     .pxx = r,
+                     .pxs = r / dt,
+                     .pss = 2.0 * r / (dt * dt)};
+            } else {
+                c = {.x = 0.5 * (c.x + y), .pxx = 0.5 * r};
+            }
             continue;
         }
+        // The prediction over dt (a trend's process noise is that of an integrated random
+        // walk: q_s·[dt³/3, dt²/2; dt²/2, dt]).
+        double x = c.x, pxx = c.pxx, pxs = c.pxs, pss = c.pss;
+        if (trend) {
+            const double qs = qs_of(k);
+            x += c.s * dt;
+            pxx += dt * (2.0 * pxs + dt * pss) + qs * dt * dt * dt / 3.0;
+            pxs += dt * pss + qs * dt * dt / 2.0;
+            pss += qs * dt;
+        } else {
+            pxx += q_of(k) * dt;
+        }
         // Innovation and its log-likelihood, exponentially forgotten.
-        const double s = prior + r;
-        const double nu = y - c.x;
-        c.ll += wl * (-0.5 * (std::log(s) + nu * nu / s) - c.ll);
-        const double gain = prior / s;
-        c.x += gain * nu;
-        c.p = (1.0 - gain) * prior;
+        const double sv = pxx + r;
+        const double nu = y - x;
+        c.ll += wl * (-0.5 * (std::log(sv) + nu * nu / sv) - c.ll);
+        const double kx = pxx / sv, ks = pxs / sv;
+        c.x = x + kx * nu;
+        c.s = trend ? c.s + ks * nu : 0.0;
+        c.pxx = pxx - kx * pxx;
+        c.pxs = trend ? pxs - kx * pxs : 0.0;
+        c.pss = trend ? pss - ks * pxs : 0.0;
     }
-    // The likeliest memory. (Preferring the longest memory not significantly less likely was
-    // tried: on experiment 1 the level before and after an operating-point change differs by
-    // more than the noise, which the likelihood sees and the preference hid: 0.40 m instead of
-    // 0.37 m for 2 % leaks, and a narrower interval that covered 3 of 5 cases at 42 m.)
-    best_ = 0;
-    for (std::size_t k = 1; k < c_.size(); ++k)
-        if (c_[k].ll > c_[best_].ll) best_ = k;
+    average();
 }
 
-double DriftingLevelFilter::level() const {
-    return batches_ > 0 ? c_[best_].x : std::numeric_limits<double>::quiet_NaN();
+void DriftingLevelFilter::average() {
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+    if (batches_ == 0) {
+        forecast_ = {nan};
+        return;
+    }
+    if (batches_ == 1) {
+        forecast_ = {.level = c_[0].x,
+                     .c0 = r_ > 0.0 ? r_ : std::numeric_limits<double>::infinity()};
+        best_ = 0;
+        trend_weight_ = 0.0;
+        return;
+    }
+    // Weights ∝ exp(Σ log-likelihoods): the mean log-likelihood times the innovations behind
+    // it (at most the time constant's worth). Equal weights before the first innovation.
+    const std::size_t m = used_models();
+    const double innovations =
+        batches_ > 2 ? std::min(static_cast<double>(batches_ - 2), p_.time_constant_s / p_.batch_s)
+                     : 0.0;
+    best_ = 0;
+    for (std::size_t k = 1; k < m; ++k)
+        if (c_[k].ll > c_[best_].ll) best_ = k;
+    std::array<double, models> w{};
+    double total = 0.0;
+    for (std::size_t k = 0; k < m; ++k) {
+        w[k] = std::exp(innovations * (c_[k].ll - c_[best_].ll));
+        total += w[k];
+    }
+    LevelForecast f{};
+    trend_weight_ = 0.0;
+    for (std::size_t k = 0; k < m; ++k) {
+        w[k] /= total;
+        f.level += w[k] * c_[k].x;
+        f.slope += w[k] * c_[k].s;
+        if (k >= memories.size()) trend_weight_ += w[k];
+    }
+    for (std::size_t k = 0; k < m; ++k) {
+        const Candidate& c = c_[k];
+        const bool trend = k >= memories.size();
+        const double dx = c.x - f.level, ds = c.s - f.slope;
+        f.c0 += w[k] * (c.pxx + dx * dx);
+        f.c1 += w[k] * (2.0 * c.pxs + (trend ? 0.0 : q_of(k)) + 2.0 * dx * ds);
+        f.c2 += w[k] * (c.pss + ds * ds);
+        f.c3 += w[k] * (trend ? qs_of(k) / 3.0 : 0.0);
+    }
+    forecast_ = f;
 }
 
 double DriftingLevelFilter::variance(double t_s) const {
     if (batches_ == 0) return std::numeric_limits<double>::infinity();
-    const Candidate& c = c_[best_];
-    if (!std::isfinite(c.p)) return r_ > 0.0 ? r_ : std::numeric_limits<double>::infinity();
-    return c.p + drift() * std::max(0.0, t_s - t_last_);
+    return forecast_.variance(std::max(0.0, t_s - t_last_));
 }
 
 }  // namespace leakd::core

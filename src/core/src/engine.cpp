@@ -29,12 +29,16 @@ Engine::Engine(const EngineConfig& config)
            pipe_.diameter_m / (pipe_.area_m2 * pipe_.kinematic_viscosity_m2s),
            config.friction_law_exponent, config.learning_shape_time_constant_s,
            1.0 / (2.0 * config.pipe.gravity_ms2 * pipe_.diameter_m * pipe_.area_m2 * pipe_.area_m2),
-           config.pipe.length_m, config.learning_correlation_s}),
+           config.pipe.length_m, config.learning_correlation_s,
+           config.learning_level_trend != LevelTrend::off}),
       steadiness_({.sample_period_s = config.sample_period_s,
                    .block_s = config.steadiness_block_s,
                    .sigmas = config.steadiness_sigmas,
                    .noise_time_constant_s = config.steadiness_noise_time_constant_s,
                    .holdoff_s = config.steadiness_holdoff_s}),
+      head_resolution_{
+          ResolutionEstimator(config.steadiness_noise_time_constant_s / config.sample_period_s),
+          ResolutionEstimator(config.steadiness_noise_time_constant_s / config.sample_period_s)},
       steady_(
           {config.pipe.length_m,
            1.0 / (2.0 * config.pipe.gravity_ms2 * pipe_.diameter_m * pipe_.area_m2 * pipe_.area_m2),
@@ -130,6 +134,8 @@ Estimate Engine::step(const Sample& s) {
             gap_run_ = 0;
             last_good_ = s;
             have_good_ = true;
+            head_resolution_[0].add(s.h_in_m);
+            head_resolution_[1].add(s.h_out_m);
         }
         if (!started_) {
             start(s);
@@ -224,12 +230,22 @@ Estimate Engine::step(const Sample& s) {
             case EngineState::isolated:
                 if (config_.isolation_method == IsolationMethod::steady_state && steady_.active()) {
                     if (use_law_ && have_temperature_) steady_.set_reynolds_per_flow(rpf);
-                    // The level's uncertainty grows with its learnt drift since its data.
-                    const double var =
-                        learnt_.level_variance +
-                        learnt_.level_drift * std::max(0.0, s.t_s - learnt_.level_time_s);
-                    if (learnt_.valid && learnt_.level > 0.0 && std::isfinite(var))
+                    // The level's uncertainty grows after its data as its models predict;
+                    // held (widen) it includes the slope's bias, extrapolated it follows the
+                    // slope.
+                    const LevelForecast& lf = learnt_.level_forecast;
+                    const double dt = std::max(0.0, s.t_s - learnt_.level_time_s);
+                    const bool extrapolate =
+                        config_.learning_level_trend == LevelTrend::extrapolate;
+                    const double var = extrapolate ? lf.variance(dt) : lf.frozen_variance(dt);
+                    if (learnt_.valid && learnt_.level > 0.0 && std::isfinite(var)) {
                         steady_.set_law_uncertainty(std::sqrt(var) / learnt_.level);
+                        if (extrapolate) steady_.set_level_factor(lf.mean(dt) / learnt_.level);
+                    }
+                    // A quantised head's bias, once in the learnt level and once after the
+                    // leak (different operating points: independent), for each head.
+                    steady_.set_head_bias(std::hypot(head_resolution_[0].mean_bias(),
+                                                     head_resolution_[1].mean_bias()));
                     if (learnt_.valid && config_.learn_flow_offset)
                         steady_.set_offset_uncertainty(
                             std::sqrt(learnt_.flow_offset_std * learnt_.flow_offset_std +

@@ -9,7 +9,7 @@ LeakFreeLearner::LeakFreeLearner(const LearnerParams& p)
       weight_(1.0 - std::exp(-p.sample_period_s / std::max(p.time_constant_s, p.sample_period_s))),
       delay_samples_(static_cast<std::size_t>(std::ceil(p.delay_s / p.sample_period_s))),
       line_(delay_samples_ + 1),
-      level_({p.level_batch_s, p.time_constant_s}, p.sample_period_s),
+      level_({p.level_batch_s, p.time_constant_s, p.level_trend}, p.sample_period_s),
       offset_drift_({p.level_batch_s, p.time_constant_s}, p.sample_period_s),
       recent_weight_(1.0 - std::exp(-p.sample_period_s /
                                     std::max(p.shape_time_constant_s, p.sample_period_s))),
@@ -161,9 +161,10 @@ LearntState LeakFreeLearner::state() const {
     if (level_.valid()) {
         level = level_.level();
         var = level_.variance(level_.last_time());
-        s.level_drift = level_.drift();
+        s.level_forecast = level_.forecast();
         s.level_time_s = level_.last_time();
         s.level_memory_batches = level_.memory_batches();
+        s.level_trend_weight = level_.trend_weight();
     } else {
         level = samples.mean();
         var = samples.stddev() * samples.stddev();
@@ -183,6 +184,8 @@ LearntState LeakFreeLearner::state() const {
     }
     s.level = level;
     s.level_variance = var;
+    s.level_forecast.level = level;
+    s.level_forecast.c0 = var;
     s.law_relative_std = level > 0.0 && std::isfinite(var) ? std::sqrt(var) / level : 1.0;
     s.head_drop = drop_.mean();
     s.phi_mean = phi_.mean();

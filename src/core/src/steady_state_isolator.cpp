@@ -24,6 +24,8 @@ void SteadyStateIsolator::start(const FrictionLaw& law, double flow_offset_m3s,
     law_ = law;
     offset_ = flow_offset_m3s;
     law_std_ = law_relative_std;
+    level_factor_ = 1.0;
+    head_bias_ = 0.0;
     offset_std_ = offset_std_m3s;
     active_ = true;
     pending_ = {};
@@ -65,8 +67,9 @@ void SteadyStateIsolator::add(double q_in, double q_out, double h_in, double h_o
     // The differential offset belongs to neither meter in particular: split it evenly.
     const double qi = q_in - 0.5 * offset_;
     const double qo = q_out + 0.5 * offset_;
-    const double f_in = p_.k_s2_m5 * law_(qi) * qi * std::abs(qi);
-    const double f_out = p_.k_s2_m5 * law_(qo) * qo * std::abs(qo);
+    const double k = p_.k_s2_m5 * level_factor_;
+    const double f_in = k * law_(qi) * qi * std::abs(qi);
+    const double f_out = k * law_(qo) * qo * std::abs(qo);
     b.a += f_in - f_out;
     b.h += h_in - h_out;
     b.f += f_out;
@@ -138,9 +141,12 @@ double SteadyStateIsolator::ci95() const {
     const double offset = std::abs(q_leak) > 0.0
                               ? std::abs(z - 0.5 * p_.length_m) / std::abs(q_leak) * offset_std_
                               : 0.0;
+    // The heads' resolution: a bias δ of Hin − Hout moves z by δ/ā, ā the data's RMS a.
+    const double a_rms = used_ > 0 ? std::sqrt(s.aa / static_cast<double>(used_)) : 0.0;
+    const double heads = a_rms > 0.0 ? head_bias_ / a_rms : 0.0;
     const double t = student_t975(batches_ - 1);
-    const double half =
-        std::sqrt(t * t * noise * noise + 1.96 * 1.96 * (law * law + offset * offset));
+    const double half = std::sqrt(t * t * noise * noise +
+                                  1.96 * 1.96 * (law * law + offset * offset + heads * heads));
     return std::min(half, whole_pipe);
 }
 

@@ -141,6 +141,18 @@ TEST(ConfigLoader, BadEnumListsTheChoices) {
                 HasSubstr("'magic' is not one of: exact, linearised, sign_free, steady_state"));
 }
 
+TEST(ConfigLoader, LevelTrendIsAChoiceWithWidenByDefault) {
+    EXPECT_EQ(parse_config(with_line("    level_trend: widen", ""), "test.yaml")
+                  .engine.learning_level_trend,
+              leakd::core::LevelTrend::widen);
+    EXPECT_EQ(parse_config(with_line("level_trend: widen", "level_trend: extrapolate"), "test.yaml")
+                  .engine.learning_level_trend,
+              leakd::core::LevelTrend::extrapolate);
+    const auto e = error_of(with_line("level_trend: widen", "level_trend: sideways"));
+    EXPECT_EQ(e.key(), "detector.learning.level_trend");
+    EXPECT_THAT(e.what(), HasSubstr("'sideways' is not one of: off, widen, extrapolate"));
+}
+
 TEST(ConfigLoader, PositionsMustIncrease) {
     const auto e = error_of(with_line("\\{real_m: 32\\.45, equivalent_m: 42\\.0\\}",
                                       "{real_m: 12.0, equivalent_m: 42.0}"));

@@ -11,6 +11,7 @@ leakd_add_test(test_core
     test_learning.cpp
     test_steadiness.cpp
     test_drifting_level_filter.cpp
+    test_resolution_estimator.cpp
   LIBS leakd_core)
 
 # Its own binary: it replaces the global operator new to count allocations.

@@ -1,6 +1,7 @@
 // The friction level as a drifting quantity (DriftingLevelFilter): the memory it learns.
 
 #include <cmath>
+#include <cstdint>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -67,6 +68,75 @@ TEST(DriftingLevelFilter, ADriftIsFollowedWithAShorterMemory) {
     EXPECT_NEAR(plain, 0.00223, 1e-4);
     EXPECT_LT(std::abs(f.level() - truth), 0.15 * plain);
     EXPECT_LT(std::abs(f.level() - truth), 3.0 * std::sqrt(f.variance(f.last_time())) + 5e-5);
+}
+
+// A ramp fed for `batches` batches of 60 s with noise `noise` per batch; the filter's forecast
+// is checked `ahead` batches later against the ramp's continuation.
+struct Ramp {
+    double slope_per_batch, noise;
+    int batches;
+};
+
+DriftingLevelFilter fed(const Ramp& r, bool trend, std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> n(0.0, r.noise);
+    DriftingLevelFilter f({.batch_s = 60.0, .time_constant_s = 3600, .trend = trend}, dt);
+    const int per_batch = 508;
+    for (int b = 0; b < r.batches; ++b) {
+        const double y = 1.0 + r.slope_per_batch * b + n(rng);
+        for (int k = 0; k < per_batch; ++k)
+            f.add((b * per_batch + k) * dt, y);
+    }
+    return f;
+}
+
+TEST(DriftingLevelFilter, ARampIsSeenAsATrendAndItsForecastCoversTheContinuation) {
+    // −0.28 % of f per degC at +2 degC/h (config/scenarios/instruments/warming.yaml): 9.3e-5
+    // per batch, against 1e-4 of batch noise; an hour of data.
+    const Ramp r{-9.3e-5, 1e-4, 60};
+    const DriftingLevelFilter f = fed(r, true, 3);
+    EXPECT_GT(f.trend_weight(), 0.9);
+    EXPECT_LT(f.memory_batches(), 0.0);  // a trend model is the likeliest
+    const double slope_per_batch = f.forecast().slope * 60.0;
+    EXPECT_NEAR(slope_per_batch, r.slope_per_batch, 0.3 * std::abs(r.slope_per_batch));
+    // Ten batches on (the leak's isolation window), the truth is within 2 standard deviations
+    // of the frozen level: the interval widens with the slope.
+    const double ahead_s = 600.0;
+    const double truth = 1.0 + r.slope_per_batch * (r.batches - 1 + 10);
+    const double t = f.last_time() + ahead_s;
+    EXPECT_LT(std::abs(f.level() - truth), 2.0 * std::sqrt(f.forecast().frozen_variance(ahead_s)));
+    // Extrapolated, the level is nearer still, and within its own interval.
+    const double extrapolated = std::abs(f.forecast().mean(ahead_s) - truth);
+    EXPECT_LT(extrapolated, 0.3 * std::abs(f.level() - truth));
+    EXPECT_LT(extrapolated, 2.0 * std::sqrt(f.variance(t)));
+    // Without the trend models, the random walks' growth misses it.
+    const DriftingLevelFilter g = fed(r, false, 3);
+    EXPECT_EQ(g.trend_weight(), 0.0);
+    EXPECT_GT(std::abs(g.level() - truth), 3.0 * std::sqrt(g.variance(t)));
+}
+
+TEST(DriftingLevelFilter, AStableLevelGivesTheTrendLittleWeightAndNoSlope) {
+    const Ramp r{0.0, 1e-4, 120};
+    const DriftingLevelFilter f = fed(r, true, 4);
+    EXPECT_LT(f.trend_weight(), 0.6);
+    // The slope is within its uncertainty, and the forecast's variance grows from its start.
+    EXPECT_LT(std::abs(f.forecast().slope), 2.0 * std::sqrt(f.forecast().c2) + 1e-12);
+    EXPECT_GT(f.variance(f.last_time() + 600.0), f.variance(f.last_time()));
+    EXPECT_NEAR(f.level(), 1.0, 3.0 * std::sqrt(f.variance(f.last_time())));
+}
+
+TEST(DriftingLevelFilter, TheForecastIsTheModelsAverage) {
+    // Two batches: no innovation scored yet, equal weights; the random walks sit at the two
+    // batches' mean and the trends at the second batch with the slope through both.
+    DriftingLevelFilter f({.batch_s = 1.18, .time_constant_s = 3600, .trend = true}, dt);
+    for (int k = 0; k < 20; ++k)
+        f.add(k * dt, k < 10 ? 1.0 : 2.0);
+    const double rw = DriftingLevelFilter::memories.size();
+    const double tr = DriftingLevelFilter::trend_memories.size();
+    const double w_rw = rw / (rw + tr), w_tr = tr / (rw + tr);
+    EXPECT_NEAR(f.level(), w_rw * 1.5 + w_tr * 2.0, 1e-12);
+    EXPECT_NEAR(f.trend_weight(), w_tr, 1e-12);
+    EXPECT_NEAR(f.forecast().slope, w_tr * 1.0 / 1.18, 1e-9);
 }
 
 TEST(DriftingLevelFilter, AShortRunClosesItsBatchOnlyWhenHalfFull) {

@@ -2,30 +2,52 @@
 // A level that drifts slowly, learnt from leak-free data (docs/algorithm.md, "Learning: the
 // level's drift"): the friction law's level (the mean of f/shape(Re) over batch_s of steady
 // samples) and the meters' differential offset (of Qin − Qout) each have one. One measurement per
-// batch; the level is a random walk observed in noise,
-//   x(t_b) = x(t_{b−1}) + w,  var(w) = q·(t_b − t_{b−1}),   y_b = x(t_b) + v,  var(v) = R.
-// R is learnt from the mean square change of the measurements two batches apart (beyond the
-// noise's correlation), q by maximum likelihood: Kalman filters for a grid of memories M
-// (q = R/(T·M²), M = ∞ … 4 batches) run side by side on the same measurements, and the one
-// whose innovations are likeliest over the learning time constant is in use: a long memory on a
-// stable pipe, a short one with a drift (the water warming, say), so that the level in use at
-// the alarm is that of the last minutes. Its variance is the uncertainty of the level.
-// Allocation-free.
+// batch, y_b = x(t_b) + v, var(v) = R; R is learnt from the mean square change of the
+// measurements two batches apart (beyond the noise's correlation). Two families of models of x:
+//   - a random walk, x(t_b) = x(t_{b−1}) + w, var(w) = q·(t_b − t_{b−1}), q = R/(T·M²) for a
+//     grid of memories M = ∞ … 4 batches;
+//   - with `trend`, a level with a slope that is itself a random walk (an integrated random
+//     walk: the water warming or cooling over the day), slope noise q_s = R/(T³·M⁴), M = 64 … 8.
+// Kalman filters for every model run side by side on the same measurements; each one's one-step
+// predictions are scored by their log-likelihood over the learning time constant (a predictive
+// score: a model pays for the slope it has to learn). The level in use is the average of the
+// models weighted by their likelihoods (Bayesian model averaging), and so is its uncertainty,
+// which includes the models' disagreement: when the data cannot tell a drift from noise the
+// interval says so. After the data, the level is extrapolated along the slope and its
+// variance grows as the models predict (variance_at()). Allocation-free.
 
 #include <array>
 #include <cstddef>
+#include <limits>
 
 namespace leakd::core {
 
 struct LevelFilterParams {
     double batch_s = 60.0;            ///< steady time behind one measurement
     double time_constant_s = 3600.0;  ///< memory of the likelihoods and of R
+    bool trend = false;               ///< the integrated-random-walk models too
+};
+
+/// The level's prediction dt seconds after its data: mean = level + slope·dt,
+/// variance = c0 + c1·dt + c2·dt² + c3·dt³.
+struct LevelForecast {
+    double level = 0.0, slope = 0.0;
+    double c0 = 0.0, c1 = 0.0, c2 = 0.0, c3 = 0.0;
+    [[nodiscard]] double mean(double dt) const { return level + slope * dt; }
+    [[nodiscard]] double variance(double dt) const { return c0 + dt * (c1 + dt * (c2 + dt * c3)); }
+    /// The mean square error of `level` held unchanged: the variance and the slope's bias.
+    [[nodiscard]] double frozen_variance(double dt) const {
+        return variance(dt) + slope * slope * dt * dt;
+    }
 };
 
 class DriftingLevelFilter {
   public:
-    /// Memories of the candidate filters, in batches; 0 stands for ∞ (q = 0).
+    /// Memories of the random-walk models, in batches; 0 stands for ∞ (q = 0).
     static constexpr std::array<double, 7> memories{0.0, 128.0, 64.0, 32.0, 16.0, 8.0, 4.0};
+    /// Memories of the trend models' slopes, in batches.
+    static constexpr std::array<double, 4> trend_memories{64.0, 32.0, 16.0, 8.0};
+    static constexpr std::size_t models = memories.size() + trend_memories.size();
 
     DriftingLevelFilter(const LevelFilterParams& p, double sample_period_s);
 
@@ -37,13 +59,20 @@ class DriftingLevelFilter {
     void clear();
 
     [[nodiscard]] bool valid() const { return batches_ > 0; }
-    /// The level of the filter in use (NaN before the first batch).
-    [[nodiscard]] double level() const;
-    /// The variance of level() at time t_s (it grows with the filter's drift after its data).
+    /// The level at the last batch's time (NaN before the first batch).
+    [[nodiscard]] double level() const { return forecast_.level; }
+    /// The variance of the level extrapolated to t_s (it grows after the data).
     [[nodiscard]] double variance(double t_s) const;
-    /// The drift q (per second) of the filter in use, its memory in batches (0: ∞) and R.
-    [[nodiscard]] double drift() const { return q_of(best_); }
-    [[nodiscard]] double memory_batches() const { return memories[best_]; }
+    /// The prediction after the data, for a frozen copy (LearntState).
+    [[nodiscard]] const LevelForecast& forecast() const { return forecast_; }
+    /// The likeliest model: its random walk's drift q (per second; 0 for a trend model), its
+    /// memory in batches (0: ∞; a trend model's slope memory, negative) and R.
+    [[nodiscard]] double drift() const { return best_ < memories.size() ? q_of(best_) : 0.0; }
+    [[nodiscard]] double memory_batches() const {
+        return best_ < memories.size() ? memories[best_] : -trend_memories[best_ - memories.size()];
+    }
+    /// Weight of the trend models, 0–1.
+    [[nodiscard]] double trend_weight() const { return trend_weight_; }
     [[nodiscard]] double noise() const { return r_; }
     [[nodiscard]] std::size_t batches() const { return batches_; }
     /// Time of the last batch's data.
@@ -51,7 +80,9 @@ class DriftingLevelFilter {
 
   private:
     struct Candidate {
-        double x = 0.0, p = 0.0, ll = 0.0;
+        double x = 0.0, s = 0.0;                 ///< level and slope (per second)
+        double pxx = 0.0, pxs = 0.0, pss = 0.0;  ///< their covariance; pxx = ∞ before data
+        double ll = 0.0;                         ///< mean log-likelihood (forgotten)
     };
     LevelFilterParams p_;
     std::size_t batch_samples_;
@@ -64,11 +95,17 @@ class DriftingLevelFilter {
     std::size_t n_v2_ = 0;
     double mean_ = 0.0, m2_ = 0.0;  ///< of the batch values (Welford), for R before v2
     double r_ = 0.0;
-    std::array<Candidate, memories.size()> c_{};
+    std::array<Candidate, models> c_{};
     std::size_t best_ = 0;
+    double y_first_ = 0.0;  ///< the first batch (a trend model's slope needs two)
+    LevelForecast forecast_{std::numeric_limits<double>::quiet_NaN()};
+    double trend_weight_ = 0.0;
 
     void close_batch();
-    [[nodiscard]] double q_of(std::size_t k) const;
+    void average();
+    [[nodiscard]] std::size_t used_models() const { return p_.trend ? models : memories.size(); }
+    [[nodiscard]] double q_of(std::size_t k) const;   ///< random walk k's q
+    [[nodiscard]] double qs_of(std::size_t k) const;  ///< trend model k's slope noise
 };
 
 }  // namespace leakd::core

@@ -16,6 +16,7 @@
 #include "leakd/core/leak_locator.hpp"
 #include "leakd/core/moc_observer.hpp"
 #include "leakd/core/position_map.hpp"
+#include "leakd/core/resolution_estimator.hpp"
 #include "leakd/core/running_window.hpp"
 #include "leakd/core/sample.hpp"
 #include "leakd/core/signal_validator.hpp"
@@ -78,6 +79,8 @@ class Engine {
     LeakFreeLearner learner_;
     LearntState learnt_;  ///< frozen at the alarm
     SteadinessDetector steadiness_;
+    /// The heads' resolution: the bias a quantised head leaves in the isolation's means.
+    std::array<ResolutionEstimator, 2> head_resolution_;
     SteadyStateIsolator steady_;
     double rpf_ = 0.0;  ///< D/(A·ν): of the configured ν until a temperature is read
     double t_filtered_c_ = 0.0;

@@ -44,6 +44,8 @@ struct LearnerParams {
     double length_m = 0.0;
     /// The level's measurements: batches of this much steady time (DriftingLevelFilter).
     double level_batch_s = 60.0;
+    /// The level may drift along a slope (DriftingLevelFilter's trend models).
+    bool level_trend = true;
 };
 
 /// One sample as the learner sees it.
@@ -104,9 +106,12 @@ struct LearntState {
     double law_relative_std = 0.0;  ///< standard uncertainty of its level, relative
     double level = 0.0;             ///< the law's level (its scale, or f for a constant law)
     double level_variance = 0.0;    ///< of the law's level (DriftingLevelFilter), absolute
-    double level_drift = 0.0;       ///< q: its variance grows this much per second after...
-    double level_time_s = 0.0;      ///< ... the time of its last data
-    double level_memory_batches = 0.0;  ///< the memory in use (0: all the data)
+    /// The level's prediction after its data (its slope, and its variance's growth: the
+    /// forecast's c0 is level_variance).
+    LevelForecast level_forecast{};
+    double level_time_s = 0.0;          ///< ... the time of its last data
+    double level_memory_batches = 0.0;  ///< the likeliest model's memory (0: all the data)
+    double level_trend_weight = 0.0;    ///< the trend models' weight, 0–1
     double flow_offset_std = 0.0;       ///< standard uncertainty of δ at flow_offset_time_s...
     double flow_offset_drift = 0.0;     ///< ... and its variance's growth per second after it
     double flow_offset_time_s = 0.0;

@@ -48,6 +48,10 @@ class SteadyStateIsolator {
     void set_law_uncertainty(double law_relative_std) { law_std_ = law_relative_std; }
     /// So does the offset's (m³/s).
     void set_offset_uncertainty(double offset_std_m3s) { offset_std_ = offset_std_m3s; }
+    /// Standard uncertainty of the mean head difference from the heads' resolution (m).
+    void set_head_bias(double std_m) { head_bias_ = std_m; }
+    /// The law's level moved by this factor since the alarm (its learnt slope).
+    void set_level_factor(double factor) { level_factor_ = factor > 0.0 ? factor : 1.0; }
     /// The water's viscosity moved (temperature inputs): D/(A·ν) for the law.
     void set_reynolds_per_flow(double rpf) { law_.reynolds_per_flow = rpf; }
 
@@ -87,6 +91,8 @@ class SteadyStateIsolator {
     FrictionLaw law_;
     double offset_ = 0.0;
     double law_std_ = 0.0;
+    double level_factor_ = 1.0;
+    double head_bias_ = 0.0;
     double offset_std_ = 0.0;
     bool active_ = false;
     std::size_t batch_samples_;
