@@ -3,6 +3,8 @@
 # issue 4 (docs/accuracy.md). Tests labelled `long` run in the release build only (scripts/test).
 leakd_add_test(test_hil_accuracy SOURCES test_accuracy.cpp hil_support.cpp LIBS leakd_sim LABELS hil)
 leakd_add_test(test_hil_targets SOURCES test_targets.cpp hil_support.cpp LIBS leakd_sim LABELS long)
+leakd_add_test(test_hil_recorded_temperatures SOURCES test_recorded_temperatures.cpp hil_support.cpp
+               LIBS leakd_sim LABELS hil)
 
 # leakd and leakctl themselves, as an operator uses them, on SimDaq with the simulated clock
 # (issue 6 §7). The binaries are run, not linked: the tests see what a user sees.

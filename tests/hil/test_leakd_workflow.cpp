@@ -128,9 +128,15 @@ TEST(LeakdWorkflow, LeakctlExitCodes) {
 TEST(LeakdWorkflow, CheckConfig) {
     Result r = sh(std::string(LEAKD_BIN) + " --check-config " + src + "/config/prototype.yaml");
     EXPECT_EQ(r.code, 0) << r.out;
-    for (const char* s : {"N   = 2 reaches", "b   = ", "dt  = Z/(N b)", "Ca  = g A / b", "q_in ",
-                          "h_out", "V-1", "recording: /var/lib/leakd/"})
+    for (const char* s :
+         {"N   = 2 reaches", "b   = ", "dt  = Z/(N b)", "Ca  = g A / b", "q_in ", "h_out", "V-1",
+          "recording: /var/lib/leakd/", "no temperature inputs: the viscosity is pipe.fluid's"})
         EXPECT_THAT(r.out, HasSubstr(s));
+    r = sh(std::string(LEAKD_BIN) + " --check-config " + src + "/config/prototype.yaml" +
+           " --set 'daq.inputs.t_in={channel: 4, at_4ma: 0.0, at_20ma: 50.0}'");
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_THAT(r.out, HasSubstr("t_in   4    0.25 V/mA    0 degC         50 degC"));
+    EXPECT_THAT(r.out, Not(HasSubstr("no temperature inputs")));
     TempDir dir;
     std::ofstream(dir / "bad.yaml") << "pipe:\n  length_m: 85.0\n  lenght_m: 1\n";
     r = sh(std::string(LEAKD_BIN) + " --check-config " + (dir / "bad.yaml"));

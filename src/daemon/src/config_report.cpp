@@ -54,6 +54,17 @@ std::string describe_config(const common::Config& c) {
                     in.channel, (g(in.volts_per_ma) + " V/mA").c_str(),
                     (g(in.at_4ma) + " " + unit).c_str(), (g(in.at_20ma) + " " + unit).c_str());
     }
+    // The optional water temperatures (the viscosity follows them: docs/algorithm.md).
+    for (std::size_t i = 0; i < d.temperature_inputs.size(); ++i) {
+        const auto& t = d.temperature_inputs[i];
+        if (!t) continue;
+        out += line("  %-6s %-4d %-12s %-14s %-14s", common::temperature_input_names[i], t->channel,
+                    (g(t->volts_per_ma) + " V/mA").c_str(), (g(t->at_4ma) + " degC").c_str(),
+                    (g(t->at_20ma) + " degC").c_str());
+    }
+    if (!d.measures_temperature())
+        out += line("  no temperature inputs: the viscosity is pipe.fluid's, %g m2/s",
+                    c.engine.pipe.kinematic_viscosity_m2s);
     out += line("  NAMUR NE 43: failed below %g mA or above %g mA, measurement %g..%g mA",
                 d.namur.open_loop_below_ma, d.namur.short_above_ma, d.namur.measure_min_ma,
                 d.namur.measure_max_ma);

@@ -4,8 +4,9 @@
 
 namespace leakd::sim {
 
-RecordingFile::RecordingFile(const std::string& path, std::vector<std::string> valves)
-    : path_(path), format_(std::move(valves)) {
+RecordingFile::RecordingFile(const std::string& path, std::vector<std::string> valves,
+                             bool temperatures)
+    : path_(path), format_(std::move(valves), temperatures) {
     if (path.empty()) return;
     out_.open(path, std::ios::out | std::ios::trunc);
     if (!out_) throw std::runtime_error(path + ": cannot open the recording for writing");

@@ -58,7 +58,8 @@ RunSummary run_scenario(const common::Config& config, const plant::Scenario& sce
     hal::SimDaq daq(config.daq, plant_config, scenario, config.engine.sample_period_s);
     OfflineLoop loop(config, daq);
     EventLog events(options.events_path);
-    RecordingFile record(options.record_path, driven_valves(config));
+    RecordingFile record(options.record_path, driven_valves(config),
+                         config.daq.measures_temperature());
     SummaryCollector summary;
 
     const double dt = config.engine.sample_period_s;
@@ -106,7 +107,8 @@ RunSummary run_replay(const common::Config& config, hal::Daq& daq, const RunOpti
     const auto start = std::chrono::steady_clock::now();
     OfflineLoop loop(config, daq);
     EventLog events(options.events_path);
-    RecordingFile record(options.record_path, driven_valves(config));
+    RecordingFile record(options.record_path, driven_valves(config),
+                         config.daq.measures_temperature());
     SummaryCollector summary;
     const std::vector<double> percent(config.daq.outputs.size(), std::nan(""));
     const long progress_every = std::max(1L, std::lround(60.0 / config.engine.sample_period_s));

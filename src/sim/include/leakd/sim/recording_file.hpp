@@ -13,7 +13,9 @@ namespace leakd::sim {
 class RecordingFile {
   public:
     /// An empty path records nothing. Throws std::runtime_error when it cannot be written.
-    RecordingFile(const std::string& path, std::vector<std::string> valves);
+    /// `temperatures`: the t_in_c, t_out_c columns too (a temperature input is configured),
+    /// as leakd's recorder writes them.
+    RecordingFile(const std::string& path, std::vector<std::string> valves, bool temperatures);
     void add(const hal::ConvertedInput& in, const core::Estimate& e,
              std::span<const double> valve_percent);
     /// Flushes; throws when the data could not be written (a full disk).
