@@ -82,6 +82,31 @@ void BM_EngineStepAfterAlarm(benchmark::State& state) {
 }
 BENCHMARK(BM_EngineStepAfterAlarm)->ArgsProduct({{2, 100}, {0, 1}});
 
+/// Grids with sub-steps (docs/algorithm.md, "The grid"), MONITORING: arg 0 the WHUT bench
+/// (144 m, b = 1 380 m/s, 10 Hz: auto gives N = 20, M = 19), arg 1 a 10 km line at b = 1 200 m/s
+/// sampled at 1 s (N = 25, M = 3).
+void BM_EngineStepSubSteps(benchmark::State& state) {
+    auto cfg = leakd::test::prototype_engine(2);
+    cfg.pipe.wave_speed_ms = state.range(0) == 0 ? 1380.0 : 1200.0;
+    cfg.pipe.length_m = state.range(0) == 0 ? 144.0 : 10000.0;
+    cfg.pipe.diameter_m = state.range(0) == 0 ? 0.042 : 0.3;
+    cfg.position_map = {{0.0, 0.0}, {cfg.pipe.length_m, cfg.pipe.length_m}};
+    cfg.reaches = leakd::core::auto_reaches;
+    cfg.sample_period_s = state.range(0) == 0 ? 0.1 : 1.0;
+    cfg.startup_s = 1.0;
+    const leakd::core::DerivedPipe d = leakd::core::validate(cfg);
+    state.SetLabel("N=" + std::to_string(d.reaches) + " M=" + std::to_string(d.substeps));
+    Engine engine(cfg);
+    const double q = leakd::test::dw_flow(cfg.pipe, 0.021, 5.0, 2.0);
+    long k = 0;
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(engine.step(noisy(cfg, k, q, q)));
+        ++k;
+    }
+    state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_EngineStepSubSteps)->Arg(0)->Arg(1);
+
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -89,6 +89,31 @@ TEST(LeaksAlongThePipe, EachDetectedAndIsolatedWithin2_5m) {
     }
 }
 
+// Sample periods the prototype's pipe does not fit (docs/algorithm.md, "The grid"): with
+// `reaches: auto` the detector takes model sub-steps (0.2 s: N = 13, M = 11; 0.5 s: N = 8,
+// M = 17; 1 s: N = 4, M = 17) and still finds and places 2 % leaks, the plant on its own grid.
+class OtherSamplePeriods : public testing::TestWithParam<double> {};
+
+TEST_P(OtherSamplePeriods, TwoPercentLeaksFoundAndPlaced) {
+    const double period = GetParam();
+    const common::Config config = test::sim_config(
+        {"detector.sample_period_s=" + std::to_string(period), "detector.reaches=auto"});
+    ASSERT_GT(core::validate(config.engine).substeps, 1);
+    const auto results =
+        test::sweep(config, "config/scenarios/experiment1.yaml", 2, {10.0, 42.0, 75.0}, "2%");
+    for (const auto& r : results) {
+        SCOPED_TRACE("position " + std::to_string(r.c.position_m) + " seed " +
+                     std::to_string(r.c.seed));
+        EXPECT_EQ(r.summary.false_alarms, 0);
+        ASSERT_TRUE(r.summary.detection_delay_s);
+        EXPECT_LE(*r.summary.detection_delay_s, 60.0);
+        ASSERT_TRUE(r.summary.position_error_m);
+        EXPECT_LE(std::abs(*r.summary.position_error_m), 2.0);
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Grid, OtherSamplePeriods, testing::Values(0.2, 0.5, 1.0));
+
 TEST(ThePaperScheme, IsStillAvailableAndDetectsExperiment1) {
     // The reference: no learning, one frozen friction factor, isolation by (17).
     const common::Config config = test::sim_config(

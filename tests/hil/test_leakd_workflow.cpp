@@ -137,6 +137,12 @@ TEST(LeakdWorkflow, CheckConfig) {
     EXPECT_EQ(r.code, 0) << r.out;
     EXPECT_THAT(r.out, HasSubstr("t_in   4    0.25 V/mA    0 degC         50 degC"));
     EXPECT_THAT(r.out, Not(HasSubstr("no temperature inputs")));
+    // The grid (docs/algorithm.md, "The grid"): the bench's needs sub-steps; what was chosen.
+    r = sh(std::string(LEAKD_BIN) + " --check-config " + src + "/config/examples/whut-bench.yaml");
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_THAT(r.out, HasSubstr("N   = 20 reaches (auto)"));
+    EXPECT_THAT(r.out, HasSubstr("19 model steps per sample"));
+    EXPECT_THAT(r.out, HasSubstr("as used 1368 m/s"));
     TempDir dir;
     std::ofstream(dir / "bad.yaml") << "pipe:\n  length_m: 85.0\n  lenght_m: 1\n";
     r = sh(std::string(LEAKD_BIN) + " --check-config " + (dir / "bad.yaml"));

@@ -27,7 +27,15 @@ core::SignalCheckParams load_check(YamlMap m) {
 }  // namespace
 
 void load_detector_section(YamlMap d, core::EngineConfig& e) {
-    e.reaches = static_cast<int>(d.integer("reaches", 2, 100000));
+    // N, or `auto`: the grid with the fewest sub-steps that fits (docs/algorithm.md, "The grid").
+    if (d.has("reaches") && d.node()["reaches"].IsScalar() &&
+        d.node()["reaches"].Scalar() == "auto") {
+        d.ignore("reaches");
+        e.reaches = core::auto_reaches;
+    } else {
+        e.reaches = static_cast<int>(d.integer("reaches", 2, 100000));
+    }
+    e.max_substeps = static_cast<int>(d.integer("max_substeps", e.max_substeps, 1, 10000));
     e.sample_period_s = d.number("sample_period_s", Range::positive());
     e.filter_alpha = d.number("filter_alpha", Range{0.0, 1.0, false, true});
     e.startup_s = d.number("startup_s", Range::non_negative());

@@ -163,13 +163,18 @@ Estimate Engine::step(const Sample& s) {
         const std::uint64_t block = steadiness_.block();
         const bool decided = steadiness_.add({q_in, q_out, h_in, h_out});
 
-        // (21)–(22) on x̂(k−1) and u(k), then the observer step (12) with f̂(k−1)
-        const FrictionRegressors reg = observer_.regressors(h_in, h_out);
+        // (21)–(22) on x̂(k−1) and u(k), f̂(k) by (26)–(28), then the observer step (12) with
+        // it; with M sub-steps per sample the regressors are the sample's (docs/algorithm.md,
+        // "The grid"). Frozen, the observer steps with the frozen law.
         if (!frozen_) {
+            const FrictionRegressors reg = observer_.prepare_sample(h_in, h_out, friction_in_use());
             friction_.update(reg, q_in, q_out);  // (26)–(28)
             freezer_.push(friction_.value());
+            observer_.finish_sample(h_in, h_out, friction_in_use());
+        } else {
+            step_observer(h_in, h_out, true);
+            step_observer(h_in, h_out, false);
         }
-        step_observer(h_in, h_out);
         const double q_in_hat = observer_.q_in();
         const double q_out_hat = observer_.q_out();
 
@@ -413,10 +418,16 @@ void Engine::place(Estimate& e, double z, double ci) const {
     e.position_real_m = map_.to_real(e.position_mean_m);
 }
 
-void Engine::step_observer(double h_in, double h_out) {
+void Engine::step_observer(double h_in, double h_out, bool first_substeps) {
     if (frozen_ && use_law_) {
         if (have_temperature_) law_.reynolds_per_flow = rpf_;
-        observer_.step(h_in, h_out, law_);
+        if (first_substeps) {
+            observer_.prepare(h_in, h_out, law_);
+        } else {
+            observer_.step(h_in, h_out, law_);
+        }
+    } else if (first_substeps) {
+        observer_.prepare(h_in, h_out, friction_in_use());
     } else {
         observer_.step(h_in, h_out, friction_in_use());
     }

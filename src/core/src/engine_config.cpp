@@ -47,7 +47,7 @@ void count_at_least(int v, int lo, const char* key) {
 }  // namespace
 
 DerivedPipe validate(const EngineConfig& c) {
-    const DerivedPipe d = derive_pipe(c.pipe, c.reaches, c.sample_period_s);
+    const DerivedPipe d = derive_pipe(c.pipe, c.reaches, c.sample_period_s, 0.01, c.max_substeps);
     in_half_open_unit(c.filter_alpha, "detector.filter_alpha");
     in_open_unit(c.correlation_lambda, "detector.correlation.lambda");
     count_at_least(c.correlation_shifts, 0, "detector.correlation.shifts");

@@ -1,5 +1,6 @@
 #include "leakd/core/moc_observer.hpp"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <utility>
@@ -9,10 +10,13 @@ namespace leakd::core {
 MocObserver::MocObserver(const DerivedPipe& pipe)
     : pipe_(pipe),
       n_(pipe.reaches),
+      m_(std::max(1, pipe.substeps)),
       q_(static_cast<std::size_t>(pipe.reaches) + 1, 0.0),
       h_(static_cast<std::size_t>(pipe.reaches) + 1, 0.0),
       q_next_(q_.size(), 0.0),
-      h_next_(h_.size(), 0.0) {
+      h_next_(h_.size(), 0.0),
+      q_base_(q_.size(), 0.0),
+      h_base_(h_.size(), 0.0) {
     if (n_ < 2) throw ParameterError("detector.reaches", "the observer needs at least 2 reaches");
 }
 
@@ -103,6 +107,66 @@ void MocObserver::step(double h_in, double h_out, const FrictionLaw& law) {
 
 void MocObserver::step(double h_in, double h_out, double friction) {
     advance(h_in, h_out, [friction](double) { return friction; });
+}
+
+template <class FrictionAt>
+void MocObserver::advance_substeps(double h_in, double h_out, const FrictionAt& friction_at) {
+    // The end heads between two samples: linear from the last boundary values (the state's
+    // ends) to the new sample's.
+    const double h_in0 = h_.front(), h_out0 = h_.back();
+    for (int j = 1; j < m_; ++j) {
+        const double w = static_cast<double>(j) / m_;
+        advance(h_in0 + w * (h_in - h_in0), h_out0 + w * (h_out - h_out0), friction_at);
+    }
+}
+
+void MocObserver::prepare(double h_in, double h_out, const FrictionLaw& law) {
+    if (m_ > 1) advance_substeps(h_in, h_out, law);
+}
+
+void MocObserver::prepare(double h_in, double h_out, double friction) {
+    if (m_ > 1) advance_substeps(h_in, h_out, [friction](double) { return friction; });
+}
+
+FrictionRegressors MocObserver::prepare_sample(double h_in, double h_out, double friction) {
+    if (m_ == 1) return regressors(h_in, h_out);
+    const std::size_t n = q_.size();
+    std::copy(q_.begin(), q_.end(), q_base_.begin());
+    std::copy(h_.begin(), h_.end(), h_base_.begin());
+    f_a_ = friction;
+    f_b_ = friction * (1.0 + 1e-3) + 1e-12;
+    const auto run = [&](double f) {
+        const auto at = [f](double) { return f; };
+        advance_substeps(h_in, h_out, at);
+        advance(h_in, h_out, at);
+    };
+    // Run B from the state at k−1, then swap it into the base arrays and run A from k−1 again.
+    run(f_b_);
+    for (std::size_t i = 0; i < n; ++i) {
+        std::swap(q_[i], q_base_[i]);
+        std::swap(h_[i], h_base_[i]);
+    }
+    run(f_a_);
+    // Now q_, h_: run A (f); q_base_, h_base_: run B (f_b).
+    const double df = f_b_ - f_a_;
+    FrictionRegressors r;
+    r.beta_in = -(q_base_.front() - q_.front()) / df;
+    r.alpha_in = q_.front() + f_a_ * r.beta_in;
+    r.beta_out = -(q_base_.back() - q_.back()) / df;
+    r.alpha_out = q_.back() + f_a_ * r.beta_out;
+    return r;
+}
+
+void MocObserver::finish_sample(double h_in, double h_out, double friction) {
+    if (m_ == 1) {
+        step(h_in, h_out, friction);
+        return;
+    }
+    const double w = (friction - f_a_) / (f_b_ - f_a_);
+    for (std::size_t i = 0; i < q_.size(); ++i) {
+        q_[i] += w * (q_base_[i] - q_[i]);
+        h_[i] += w * (h_base_[i] - h_[i]);
+    }
 }
 
 void MocObserver::set_state(std::span<const double> flows, std::span<const double> heads) {

@@ -33,9 +33,15 @@ std::string describe_config(const common::Config& c) {
                 p.area_m2);
     out += line("  b   = %.6g m/s (%s)", p.wave_speed_ms,
                 p.wave_speed_computed ? "eq. 3, from the pipe and the fluid" : "configured");
-    out += line("  N   = %d reaches, dz = %.6g m", p.reaches, p.reach_length_m);
-    out += line("  dt  = Z/(N b) = %.6g s (eq. 30); sample period %.6g s, Courant b T/dz = %.5f",
-                p.model_dt_s, p.sample_period_s, p.courant);
+    out += line("  N   = %d reaches%s, dz = %.6g m", p.reaches,
+                c.engine.reaches == core::auto_reaches ? " (auto)" : "", p.reach_length_m);
+    out += line(
+        "  dt  = Z/(N b) = %.6g s (eq. 30); sample period %.6g s, %d model step%s per "
+        "sample, Courant b T/(M dz) = %.5f",
+        p.model_dt_s, p.sample_period_s, p.substeps, p.substeps == 1 ? "" : "s", p.courant);
+    out += line("  b as given %.6g m/s, as used %.6g m/s (Z M/(N T): %+.3f %%)", p.wave_speed_ms,
+                p.effective_wave_speed_ms,
+                100.0 * (p.effective_wave_speed_ms / p.wave_speed_ms - 1.0));
     out += line("  Ca  = g A / b = %.6g m2/s", p.ca);
     out += line("  detector: threshold a = %g (m3/s)2, lambda %g, %d shifts; warm-up %g s",
                 c.engine.threshold, c.engine.correlation_lambda, c.engine.correlation_shifts,

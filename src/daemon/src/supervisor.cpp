@@ -106,7 +106,7 @@ json Supervisor::hello() const {
                                     {"sample_period_s", loop_.period_s()},
                                     {"simulated_clock", loop_.options().simulated_clock},
                                     {"time_scale", loop_.options().time_scale},
-                                    {"reaches", config_.engine.reaches},
+                                    {"reaches", core::validate(config_.engine).reaches},
                                     {"valves", valves},
                                     {"topics", topics},
                                     {"valve_tests", config_.daemon.valve_tests.allowed},

@@ -17,11 +17,14 @@
 
 namespace {
 
-/// (reaches, the improved methods instead of the paper's)
+/// (reaches, the improved methods instead of the paper's); negative reaches: that many with
+/// three model sub-steps per sample (docs/algorithm.md, "The grid").
 class NoAllocation : public testing::TestWithParam<std::tuple<int, bool>> {};
 
 TEST_P(NoAllocation, StepAllocatesNothingInAnyState) {
-    auto cfg = leakd::test::prototype_engine(std::get<0>(GetParam()));
+    const int reaches = std::get<0>(GetParam());
+    auto cfg = leakd::test::prototype_engine(std::abs(reaches));
+    if (reaches < 0) cfg.sample_period_s *= 3.0;
     if (std::get<1>(GetParam())) {
         cfg.learning = true;
         cfg.learning_time_constant_s = 5.0;
@@ -39,6 +42,7 @@ TEST_P(NoAllocation, StepAllocatesNothingInAnyState) {
     cfg.isolation_shifts = 3;
     cfg.checks[0].max_step = 1.0;
     cfg.checks[0].stuck_samples = 1000;
+    ASSERT_EQ(leakd::core::validate(cfg).substeps, reaches < 0 ? 3 : 1);
     leakd::core::Engine engine(cfg);  // allocates here, before counting
     const double q = leakd::test::dw_flow(cfg.pipe, 0.019, 5.0, 2.0);
     const double dt = cfg.sample_period_s;
@@ -76,7 +80,7 @@ TEST_P(NoAllocation, StepAllocatesNothingInAnyState) {
 }
 
 INSTANTIATE_TEST_SUITE_P(ReachesAndMethods, NoAllocation,
-                         testing::Combine(testing::Values(2, 100), testing::Bool()));
+                         testing::Combine(testing::Values(2, 100, -4), testing::Bool()));
 
 TEST(NoAllocationSelfCheck, CounterSeesAnAllocation) {
     // The counter must be able to fail: a vector growth is counted.

@@ -71,3 +71,65 @@ TEST(PipeParameters, RejectsNonPositiveValuesAndTooFewReaches) {
         EXPECT_EQ(e.key(), "detector.reaches");
     }
 }
+
+// The grid (docs/algorithm.md, "The grid"): M model steps of Z/(N·b) per sample period.
+leakd::core::PipeParameters bench_pipe() {
+    // tests/data/whut-bench/README.md: 144 m of 42 mm steel, b ≈ 1 380 m/s, sampled at 10 Hz.
+    auto p = leakd::test::pipe_with_wave_speed(1380.0);
+    p.length_m = 144.0;
+    p.diameter_m = 0.042;
+    return p;
+}
+
+TEST(PipeGrid, ThePrototypeKeepsOneStepPerSample) {
+    const auto given = derive_pipe(leakd::test::prototype_pipe(), 2, 0.118);
+    const auto chosen =
+        derive_pipe(leakd::test::prototype_pipe(), leakd::core::auto_reaches, 0.118);
+    EXPECT_EQ(given.substeps, 1);
+    EXPECT_EQ(chosen.reaches, 2);
+    EXPECT_EQ(chosen.substeps, 1);
+    EXPECT_DOUBLE_EQ(chosen.model_dt_s, given.model_dt_s);
+    // Z·M/(N·T) = 85/(2·0.118) = 360.1695 m/s against b = 360.3534 (−0.05 %).
+    EXPECT_NEAR(chosen.effective_wave_speed_ms, 360.16949, 1e-5);
+}
+
+TEST(PipeGrid, TheBenchNeedsSubSteps) {
+    // Z/(b·T) = 144/138 = 1.0435: N = 2 would need 0.052 s. The fewest sub-steps within 1 %:
+    // M = 19, N = round(19·1.0435) = 20; 19·144/(20·1380) = 0.099130 s, −0.87 %.
+    try {
+        (void)derive_pipe(bench_pipe(), 2, 0.1);
+        FAIL() << "expected a ParameterError";
+    } catch (const ParameterError& e) {
+        EXPECT_EQ(e.key(), "detector.sample_period_s");
+        EXPECT_THAT(e.what(), HasSubstr("2*Z/(N*b) = 0.104348 s"));
+        EXPECT_THAT(e.what(), HasSubstr("reaches: auto gives N = 20 with 19 sub-steps"));
+    }
+    const auto d = derive_pipe(bench_pipe(), leakd::core::auto_reaches, 0.1);
+    EXPECT_EQ(d.reaches, 20);
+    EXPECT_EQ(d.substeps, 19);
+    EXPECT_NEAR(d.model_dt_s, 144.0 / (20 * 1380.0), 1e-15);
+    EXPECT_NEAR(d.effective_wave_speed_ms, 144.0 * 19 / (20 * 0.1), 1e-9);  // 1368 m/s
+    EXPECT_NEAR(d.courant, 1380.0 * 0.1 / (19 * 7.2), 1e-12);               // 1.0088
+    EXPECT_DOUBLE_EQ(d.friction_term_s_per_m3, d.model_dt_s / (2 * 0.042 * d.area_m2));
+    // A given N that fits with sub-steps: N = 20 → M = round(0.1·20·1380/144) = 19.
+    EXPECT_EQ(derive_pipe(bench_pipe(), 20, 0.1).substeps, 19);
+}
+
+TEST(PipeGrid, ALongLineAtAScadaRate) {
+    // 10 km at b = 1 200 m/s sampled at 1 s: Z/(b·T) = 8.33; M = 3, N = 25 exactly.
+    auto p = leakd::test::pipe_with_wave_speed(1200.0);
+    p.length_m = 10000.0;
+    const auto d = derive_pipe(p, leakd::core::auto_reaches, 1.0);
+    EXPECT_EQ(d.reaches, 25);
+    EXPECT_EQ(d.substeps, 3);
+    EXPECT_NEAR(d.effective_wave_speed_ms, 1200.0, 1e-9);
+}
+
+TEST(PipeGrid, NoGridWithinTheSubStepLimit) {
+    try {
+        (void)derive_pipe(bench_pipe(), leakd::core::auto_reaches, 0.1, 0.01, 10);
+        FAIL() << "expected a ParameterError";
+    } catch (const ParameterError& e) {
+        EXPECT_THAT(e.what(), HasSubstr("no grid of at most 10 sub-steps fits 0.1 s"));
+    }
+}

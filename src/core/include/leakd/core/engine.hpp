@@ -56,7 +56,8 @@ class Engine {
     void restart_after_fault(const Sample& s);
     void raise_alarm(double t_s);
     double friction_in_use() const { return frozen_ ? friction_frozen_ : friction_.value(); }
-    void step_observer(double h_in, double h_out);
+    /// The observer's first M − 1 sub-steps (`first_substeps`), or its last.
+    void step_observer(double h_in, double h_out, bool first_substeps);
     [[nodiscard]] double flow_offset() const;
     static std::uint64_t samples_for(double seconds, double period);
     /// D/(A·ν) from the measured temperature when there is one, else the configured ν.

@@ -22,7 +22,8 @@ enum class LevelTrend { off, widen, extrapolate };
 
 struct EngineConfig {
     PipeParameters pipe;
-    int reaches = 2;                         ///< N
+    int reaches = 2;                         ///< N (core::auto_reaches: chosen)
+    int max_substeps = 64;                   ///< M at most (docs/algorithm.md, "The grid")
     double sample_period_s = 0.118;          ///< must match Z/(N·b) within 1 %
     std::vector<PositionPair> position_map;  ///< (real, equivalent) pairs
 

@@ -1,6 +1,9 @@
 #pragma once
 // The flow observer (12)–(13): an open-loop copy of the leak-free MOC model (5)–(7), driven by
-// the measured heads at both ends, for any number of reaches N >= 2. O(N) per step.
+// the measured heads at both ends, for any number of reaches N >= 2. O(N) per step. With M
+// sub-steps per sample (DerivedPipe::substeps, docs/algorithm.md "The grid"), prepare() takes
+// the first M − 1 with the end heads interpolated linearly from the previous sample's, and
+// step() the last: O(N·M) per sample. With M = 1 prepare() does nothing.
 
 #include <span>
 #include <vector>
@@ -42,6 +45,21 @@ class MocObserver {
     /// Same, with one friction factor for the whole pipe (the paper's scheme); faster.
     void step(double h_in, double h_out, double friction);
 
+    /// The first M − 1 sub-steps towards the new end heads (before regressors() and step()).
+    void prepare(double h_in, double h_out, const FrictionLaw& law);
+    void prepare(double h_in, double h_out, double friction);
+    [[nodiscard]] int substeps() const { return m_; }
+
+    /// With M > 1 and one friction factor being estimated: the sample's M sub-steps run twice,
+    /// with f and with f·(1 + 1e-3), from the same state; the boundary flows' dependence on f
+    /// over the whole sample gives (21)–(22)'s regressors (Q = α − f·β, the sample's, not the
+    /// last sub-step's alone: with the last sub-step's the adaptive loop of (26)–(28) rings and
+    /// diverges once M·N grows). finish_sample() then sets the state to the one of the
+    /// estimated f, interpolated between the two runs (each sub-step is linear in f). With M = 1
+    /// they are regressors() and step() (docs/algorithm.md, "The grid").
+    [[nodiscard]] FrictionRegressors prepare_sample(double h_in, double h_out, double friction);
+    void finish_sample(double h_in, double h_out, double friction);
+
     [[nodiscard]] double q_in() const { return q_.front(); }
     [[nodiscard]] double q_out() const { return q_.back(); }
     [[nodiscard]] std::span<const double> flows() const { return q_; }
@@ -55,11 +73,16 @@ class MocObserver {
   private:
     template <class FrictionAt>
     void advance(double h_in, double h_out, const FrictionAt& friction_at);
+    template <class FrictionAt>
+    void advance_substeps(double h_in, double h_out, const FrictionAt& friction_at);
 
     DerivedPipe pipe_;
     int n_;
+    int m_;
     std::vector<double> q_, h_;            // time k
     std::vector<double> q_next_, h_next_;  // scratch for time k+1, sized at construction
+    std::vector<double> q_base_, h_base_;  // prepare_sample(): the state at k−1, then run A
+    double f_a_ = 0.0, f_b_ = 0.0;         // the two runs' friction factors
 };
 
 }  // namespace leakd::core

@@ -32,8 +32,12 @@ struct DerivedPipe {
     double reach_length_m = 0.0;   ///< Δz = Z/N
     double model_dt_s = 0.0;       ///< Δt = Z/(N·b), eq. (30): the model's own time step
     double sample_period_s = 0.0;  ///< the configured sampling period
-    double courant = 0.0;          ///< b·(sample period)/Δz, eq. (4)
-    double ca = 0.0;               ///< Ca = gA/b
+    /// M: model steps per sample (docs/algorithm.md, "The grid"); 1 is the paper's grid.
+    int substeps = 1;
+    /// Z·M/(N·T): the wave speed the grid has in real time, b within the period tolerance.
+    double effective_wave_speed_ms = 0.0;
+    double courant = 0.0;  ///< b·(sample period)/(M·Δz), eq. (4) per model step
+    double ca = 0.0;       ///< Ca = gA/b
     double gravity_ms2 = 0.0;
     double kinematic_viscosity_m2s = 0.0;
     /// Δt/(2DA): multiplied by f it gives RΔt of (5)–(6), R = f/(2DA).
@@ -57,11 +61,16 @@ class ParameterError : public std::invalid_argument {
 /// Wave speed in a thin-walled elastic pipe, eq. (3).
 double wave_speed_thin_wall(const PipeParameters& pipe);
 
-/// Validates the pipe and derives A, b, Δt, Ca and R's factor.
-/// Throws ParameterError naming the offending value when a value is not positive, when the
-/// configured sampling period differs from Z/(N·b) by more than `period_tolerance` (relative),
-/// or when N < 2. The message names both periods and the N that would fit.
+/// `reaches` for a grid chosen by derive_pipe (`detector.reaches: auto`).
+inline constexpr int auto_reaches = 0;
+
+/// Validates the pipe and derives A, b, Δt, Ca and R's factor, and the grid: N reaches (given,
+/// or with auto_reaches the N of the fewest sub-steps that fits) and M = round(T·N·b/Z) model
+/// steps of Z/(N·b) per sample period T, at most `max_substeps`. Throws ParameterError naming
+/// the offending value when a value is not positive, when T differs from M·Z/(N·b) by more
+/// than `period_tolerance` (relative), or when N < 2. The message names both periods and the
+/// grids that would fit.
 DerivedPipe derive_pipe(const PipeParameters& pipe, int reaches, double sample_period_s,
-                        double period_tolerance = 0.01);
+                        double period_tolerance = 0.01, int max_substeps = 64);
 
 }  // namespace leakd::core
