@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <exception>
+#include <limits>
 
 namespace leakd::hal {
 namespace {
@@ -45,6 +46,7 @@ void ReplayDaq::configure() {
     broken_ = false;
     error_.clear();
     counters_ = {};
+    has_last_t_ = false;
     advance();
     if (broken_) throw DaqError("replay: " + error_.str());
 }
@@ -83,7 +85,30 @@ IoResult ReplayDaq::read(InputFrame& in) noexcept {
         return {IoStatus::failed, ENODATA};
     }
     in.engineering = true;
+    // A period of the recording well beyond its own (a doubled period: a sample the recorder
+    // missed) is a gap: one failed sample per missing period, the engine bridges or faults as
+    // for a failed read, and the row waits. Within ±50 % the row's own time is used (jitter).
+    if (has_last_t_ && next_.t_s - last_t_s_ > 1.5 * period_s_) {
+        last_t_s_ += period_s_;
+        ++counters_.missing_samples;
+        in.t_s = last_t_s_;
+        for (std::size_t i = 0; i < input_count; ++i) {
+            in.values[i] = std::numeric_limits<double>::quiet_NaN();
+            in.status[i] = core::ChannelStatus::daq_error;
+        }
+        for (std::size_t i = 0; i < temperature_input_count; ++i)
+            in.temperature_present[i] = reader_->has_temperature(i);
+        in.temperature_values = {std::numeric_limits<double>::quiet_NaN(),
+                                 std::numeric_limits<double>::quiet_NaN()};
+        in.counts = {};
+        in.volts = {};
+        in.temperature_counts = {};
+        in.temperature_volts = {};
+        return {};
+    }
     in.t_s = next_.t_s;
+    last_t_s_ = next_.t_s;
+    has_last_t_ = true;
     in.values = {next_.q_in_m3s, next_.q_out_m3s, next_.h_in_m, next_.h_out_m};
     for (std::size_t i = 0; i < input_count; ++i)
         in.status[i] = replayed(next_.status[i]);

@@ -3,6 +3,7 @@
 # issue 4 (docs/accuracy.md). Tests labelled `long` run in the release build only (scripts/test).
 leakd_add_test(test_hil_accuracy SOURCES test_accuracy.cpp hil_support.cpp LIBS leakd_sim LABELS hil)
 leakd_add_test(test_hil_targets SOURCES test_targets.cpp hil_support.cpp LIBS leakd_sim LABELS long)
+leakd_add_test(test_hil_real_bench SOURCES test_real_bench.cpp LIBS leakd_sim LABELS hil)
 leakd_add_test(test_hil_recorded_temperatures SOURCES test_recorded_temperatures.cpp hil_support.cpp
                LIBS leakd_sim LABELS hil)
 

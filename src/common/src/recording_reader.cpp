@@ -123,14 +123,29 @@ RecordingReader::RecordingReader(const std::string& path, double expected_period
     std::sort(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(wanted_),
               [&](std::size_t a, std::size_t b) { return index_[a] < index_[b]; });
 
-    // The period from the first rows, before any row is delivered.
+    // The period from the first rows, before any row is delivered: their span over the number
+    // of periods in it, an interval counting as round(interval / median interval) periods, so
+    // that neither a real recorder's jitter nor its missed samples (doubled periods) move it
+    // (a replay takes a doubled period as a gap: ReplayDaq).
     while (ahead_count_ < lookahead && parse_row(ahead_[ahead_count_]))
         ++ahead_count_;
     period_s_ = expected_period_s;
     if (ahead_count_ >= 2) {
         const auto& first = ahead_[0];
         const auto& last = ahead_[ahead_count_ - 1];
-        period_s_ = (last.t_s - first.t_s) / static_cast<double>(ahead_count_ - 1);
+        std::array<double, lookahead> steps{};
+        const std::size_t n = ahead_count_ - 1;
+        for (std::size_t i = 0; i < n; ++i)
+            steps[i] = ahead_[i + 1].t_s - ahead_[i].t_s;
+        const auto mid = steps.begin() + static_cast<std::ptrdiff_t>(n / 2);
+        std::nth_element(steps.begin(), mid, steps.begin() + static_cast<std::ptrdiff_t>(n));
+        const double median = *mid;
+        double periods = 0.0;
+        for (std::size_t i = 0; i < n; ++i) {
+            const double step = ahead_[i + 1].t_s - ahead_[i].t_s;
+            periods += median > 0.0 ? std::max(1.0, std::round(step / median)) : 1.0;
+        }
+        period_s_ = (last.t_s - first.t_s) / periods;
         if (std::abs(period_s_ - expected_period_s) > period_tolerance * expected_period_s) {
             fail(first.line, index_[0] + 1, "t_s",
                  "the file's sample period " + num(period_s_) + " s (lines " +

@@ -46,6 +46,8 @@ RunSummary SummaryCollector::finish(double wall_s) const {
     s.final_state = last_.state;
     const bool leak = std::isfinite(last_.alarm_t_s);
     s.friction_frozen = finite(last_.friction_frozen);
+    s.friction = finite(last_.friction);
+    s.flow_offset_m3s = finite(last_.flow_offset_m3s);
     if (leak) {
         s.position_m = finite(last_.position_mean_m);
         s.position_std_m = finite(last_.position_std_m);
@@ -106,6 +108,9 @@ nlohmann::json to_json(const RunSummary& s) {
     j["phi_min"] = opt(s.phi_min);
     j["faults"] = s.faults;
     if (s.imposed) j["imposed"] = to_json(*s.imposed);
+    j["friction"] = opt(s.friction);
+    j["flow_offset_m3s"] = opt(s.flow_offset_m3s);
+    if (s.missing_samples) j["missing_samples"] = *s.missing_samples;
     return j;
 }
 

@@ -125,7 +125,9 @@ RunSummary run_replay(const common::Config& config, hal::Daq& daq, const RunOpti
                              static_cast<double>(options.expected_samples));
     }
     record.close();
-    return summary.finish(elapsed(start));
+    RunSummary s = summary.finish(elapsed(start));
+    s.missing_samples = static_cast<long>(daq.counters().missing_samples);
+    return s;
 }
 
 }  // namespace leakd::sim

@@ -57,6 +57,47 @@ TEST(ReplayDaq, PlaysTheRecordingAsEngineeringValuesWithItsTimes) {
     EXPECT_FALSE(daq.reopen());
 }
 
+// Real recorders jitter and miss samples (tests/data/whut-bench: ±5 %, doubled periods): each
+// row's own time is used, and a period beyond 1.5 of the file's is a gap of failed samples.
+TEST(ReplayDaq, JitterIsKeptAndADoubledPeriodIsAFailedSample) {
+    std::ostringstream s;
+    s.precision(12);
+    s << "t_s,q_in_m3s,q_out_m3s,h_in_m,h_out_m\n";
+    const double times[] = {0.0, 0.104, 0.199, 0.303, 0.398, 0.598, 0.701, 0.796, 1.096, 1.2};
+    for (double t : times)
+        s << t << ",0.0046,0.0045,4.5,1.2\n";
+    leakd::test::TempDir d;
+    ReplayDaq daq(d.write("j.csv", s.str()), 0.118);
+    ReplayDaq jittered(d.write("j.csv", s.str()), 0.1);
+    EXPECT_THROW(daq.configure(), DaqError);  // the period is the file's, checked as before
+    jittered.configure();
+    InputFrame in;
+    std::vector<double> got;
+    std::vector<bool> failed;
+    while (!jittered.exhausted()) {
+        ASSERT_TRUE(jittered.read(in).ok()) << jittered.last_error();
+        got.push_back(in.t_s);
+        failed.push_back(in.status[0] == leakd::core::ChannelStatus::daq_error);
+        if (failed.back()) {
+            for (std::size_t i = 0; i < leakd::hal::input_count; ++i) {
+                EXPECT_EQ(in.status[i], leakd::core::ChannelStatus::daq_error);
+                EXPECT_TRUE(std::isnan(in.values[i]));
+            }
+        }
+    }
+    // The period is 1.2 s over 12 periods (a doubled interval counts twice): 0.1 s. 0.398 →
+    // 0.598: one missing sample; 0.796 → 1.096: two.
+    EXPECT_NEAR(jittered.period_s(), 0.1, 1e-12);
+    const std::vector<double> expected_t = {0.0,   0.104, 0.199, 0.303, 0.398, 0.498, 0.598,
+                                            0.701, 0.796, 0.896, 0.996, 1.096, 1.2};
+    ASSERT_EQ(got.size(), expected_t.size());
+    for (std::size_t i = 0; i < got.size(); ++i) {
+        EXPECT_NEAR(got[i], expected_t[i], 1e-3) << i;
+        EXPECT_EQ(failed[i], i == 5 || i == 9 || i == 10) << i;
+    }
+    EXPECT_EQ(jittered.counters().missing_samples, 3u);
+}
+
 TEST(ReplayDaq, ItsSamplesConvertToTheEnginesSample) {
     leakd::test::TempDir d;
     ReplayDaq daq(d.write("b.csv", recording(3)), dt);

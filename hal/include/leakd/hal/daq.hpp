@@ -79,6 +79,8 @@ struct DaqCounters {
     std::uint64_t writes = 0;
     std::uint64_t write_failures = 0;
     std::uint64_t reopens = 0;  ///< successful reopen() calls
+    /// Samples the source did not have, delivered as failed reads (a replay's doubled period).
+    std::uint64_t missing_samples = 0;
 };
 
 struct IoResult {

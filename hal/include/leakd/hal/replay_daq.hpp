@@ -52,6 +52,8 @@ class ReplayDaq final : public Daq {
     common::RecordingRow next_{};
     bool has_next_ = false;
     bool broken_ = false;
+    double last_t_s_ = 0.0;  ///< time of the last frame delivered (gaps: see read())
+    bool has_last_t_ = false;
     OutputFrame last_out_;
     ErrorText error_;
     DaqCounters counters_;

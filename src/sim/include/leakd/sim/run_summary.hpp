@@ -64,6 +64,10 @@ struct RunSummary {
     std::optional<double> phi_min;         ///< lowest Φ while MONITORING
     std::vector<std::string> faults;       ///< "t_s channel kind" of each fault begin
     std::optional<ImposedSource> imposed;  ///< `impose`, `sweep --recording`
+    /// `replay`: the samples the recording lacked (doubled periods), replayed as failed reads.
+    std::optional<long> missing_samples;
+    std::optional<double> friction;         ///< f in use at the end (f̂, or frozen)
+    std::optional<double> flow_offset_m3s;  ///< the learnt differential offset at the end
 
     [[nodiscard]] std::optional<double> first_alarm_s() const {
         if (alarm_times_s.empty()) return std::nullopt;
