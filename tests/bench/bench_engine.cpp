@@ -36,6 +36,16 @@ EngineConfig improved(EngineConfig cfg) {
     return cfg;
 }
 
+/// The timed loop: steady samples at flow q.
+void steady_steps(benchmark::State& state, Engine& engine, const EngineConfig& cfg, double q) {
+    long k = 0;
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(engine.step(noisy(cfg, k, q, q)));
+        ++k;
+    }
+    state.SetItemsProcessed(state.iterations());
+}
+
 /// Before the alarm: MONITORING (the paper's scheme), as in steady operation.
 void BM_EngineStep(benchmark::State& state) {
     const int n = static_cast<int>(state.range(0));
@@ -43,12 +53,7 @@ void BM_EngineStep(benchmark::State& state) {
     cfg.startup_s = 1.0;
     Engine engine(cfg);
     const double q = leakd::test::dw_flow(cfg.pipe, 0.021, 5.0, 2.0);
-    long k = 0;
-    for (auto _ : state) {
-        benchmark::DoNotOptimize(engine.step(noisy(cfg, k, q, q)));
-        ++k;
-    }
-    state.SetItemsProcessed(state.iterations());
+    steady_steps(state, engine, cfg, q);
     state.SetComplexityN(n);
 }
 BENCHMARK(BM_EngineStep)->Arg(2)->Arg(10)->Arg(100)->Arg(1000)->Complexity(benchmark::oN);
@@ -98,12 +103,7 @@ void BM_EngineStepSubSteps(benchmark::State& state) {
     state.SetLabel("N=" + std::to_string(d.reaches) + " M=" + std::to_string(d.substeps));
     Engine engine(cfg);
     const double q = leakd::test::dw_flow(cfg.pipe, 0.021, 5.0, 2.0);
-    long k = 0;
-    for (auto _ : state) {
-        benchmark::DoNotOptimize(engine.step(noisy(cfg, k, q, q)));
-        ++k;
-    }
-    state.SetItemsProcessed(state.iterations());
+    steady_steps(state, engine, cfg, q);
 }
 BENCHMARK(BM_EngineStepSubSteps)->Arg(0)->Arg(1);
 

@@ -1,7 +1,8 @@
-// Issue 13's long pipeline: 10 km of DN300 steel sampled at 1 s (config/examples/long-line-sim.yaml:
-// the detector on an automatic grid with model sub-steps, N = 25 and M = 3; the plant on its own
-// 200 reaches). 1 % and 2 % leaks along the line, an hour after the start: every one found and
-// placed within 1 % of Z (100 m) on average over the seeds, no false alarm in the hour before.
+// Issue 13's long pipeline: 10 km of DN300 steel sampled at 1 s
+// (config/examples/long-line-sim.yaml: the detector on an automatic grid with model sub-steps, N =
+// 25 and M = 3; the plant on its own 200 reaches). 1 % and 2 % leaks along the line, an hour after
+// the start: every one found and placed within 1 % of Z (100 m) on average over the seeds, no false
+// alarm in the hour before.
 
 #include <cmath>
 #include <string>
@@ -17,8 +18,8 @@ using namespace leakd;
 namespace {
 
 TEST(LongLine, OneAndTwoPercentLeaksWithinOnePercentOfTheLength) {
-    const common::Config config = common::load_config(std::string(LEAKD_SOURCE_DIR) +
-                                                      "/config/examples/long-line-sim.yaml");
+    const common::Config config =
+        common::load_config(std::string(LEAKD_SOURCE_DIR) + "/config/examples/long-line-sim.yaml");
     const core::DerivedPipe d = core::validate(config.engine);
     EXPECT_EQ(d.reaches, 25);
     EXPECT_EQ(d.substeps, 3);
