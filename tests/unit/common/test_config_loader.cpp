@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "config_error_of.hpp"
 #include "leakd/common/config.hpp"
 #include "leakd/common/config_error.hpp"
 
@@ -15,6 +16,9 @@ using leakd::common::parse_config;
 using testing::HasSubstr;
 
 namespace {
+
+using leakd::test::error_of;
+using leakd::test::line_of;
 
 std::string prototype_text() {
     std::ifstream in(std::string(LEAKD_SOURCE_DIR) + "/config/prototype.yaml");
@@ -30,22 +34,6 @@ std::string with_line(const std::string& pattern, const std::string& replacement
     std::smatch m;
     if (!std::regex_search(text, m, re)) throw std::runtime_error("pattern not found: " + pattern);
     return text.substr(0, m.position(0)) + replacement + text.substr(m.position(0) + m.length(0));
-}
-
-int line_of(const std::string& text, const std::string& needle) {
-    const auto pos = text.find(needle);
-    if (pos == std::string::npos) return -1;
-    return 1 + static_cast<int>(std::count(text.begin(), text.begin() + pos, '\n'));
-}
-
-ConfigError error_of(const std::string& text) {
-    try {
-        (void)parse_config(text, "test.yaml");
-    } catch (const ConfigError& e) {
-        return e;
-    }
-    ADD_FAILURE() << "expected a ConfigError";
-    return ConfigError({}, "", "none");
 }
 
 TEST(ConfigLoader, ThePrototypeLoads) {

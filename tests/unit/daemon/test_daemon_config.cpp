@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include "config_error_of.hpp"
 #include "leakd/common/config.hpp"
 #include "leakd/common/config_error.hpp"
 
@@ -15,6 +16,8 @@ using testing::HasSubstr;
 
 namespace {
 
+using leakd::test::error_of;
+
 /// The prototype without its daemon and recording sections, plus `extra`.
 std::string config_with(const std::string& extra) {
     YAML::Node root = YAML::LoadFile(std::string(LEAKD_SOURCE_DIR) + "/config/prototype.yaml");
@@ -23,16 +26,6 @@ std::string config_with(const std::string& extra) {
     YAML::Emitter out;
     out << root;
     return std::string(out.c_str()) + "\n" + extra;
-}
-
-ConfigError error_of(const std::string& text) {
-    try {
-        (void)parse_config(text, "test.yaml");
-    } catch (const ConfigError& e) {
-        return e;
-    }
-    ADD_FAILURE() << "expected a ConfigError";
-    return ConfigError({}, "", "none");
 }
 
 TEST(DaemonConfig, AbsentSectionsGiveTheDefaults) {

@@ -4,31 +4,19 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "config_error_of.hpp"
 #include "hal_test_support.hpp"
 
 namespace {
+
+using leakd::test::error_of;
+using leakd::test::line_of;
 
 using leakd::common::ConfigError;
 using leakd::common::DaqDriver;
 using leakd::common::parse_config;
 using leakd::test::prototype_with_daq;
 using testing::HasSubstr;
-
-ConfigError error_of(const std::string& text) {
-    try {
-        (void)parse_config(text, "test.yaml");
-    } catch (const ConfigError& e) {
-        return e;
-    }
-    ADD_FAILURE() << "expected a ConfigError";
-    return ConfigError({}, "", "none");
-}
-
-int line_of(const std::string& text, const std::string& needle) {
-    const auto pos = text.find(needle);
-    if (pos == std::string::npos) return -1;
-    return 1 + static_cast<int>(std::count(text.begin(), text.begin() + pos, '\n'));
-}
 
 const std::string inputs_ok =
     "  inputs:\n"

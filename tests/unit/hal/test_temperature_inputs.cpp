@@ -12,6 +12,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "config_error_of.hpp"
 #include "hal_test_support.hpp"
 #include "leakd/common/recording_format.hpp"
 #include "leakd/common/recording_reader.hpp"
@@ -23,6 +24,9 @@
 #include "leakd/hal/valve_outputs.hpp"
 
 namespace {
+
+using leakd::test::error_of;
+using leakd::test::line_of;
 
 using leakd::common::ConfigError;
 using leakd::common::DaqConfig;
@@ -42,22 +46,6 @@ using testing::HasSubstr;
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 constexpr double dt = 0.118;
-
-ConfigError error_of(const std::string& text) {
-    try {
-        (void)parse_config(text, "test.yaml");
-    } catch (const ConfigError& e) {
-        return e;
-    }
-    ADD_FAILURE() << "expected a ConfigError";
-    return ConfigError({}, "", "none");
-}
-
-int line_of(const std::string& text, const std::string& needle) {
-    const auto pos = text.find(needle);
-    if (pos == std::string::npos) return -1;
-    return 1 + static_cast<int>(std::count(text.begin(), text.begin() + pos, '\n'));
-}
 
 const std::string outputs_ok =
     "  outputs:\n"
