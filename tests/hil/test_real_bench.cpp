@@ -1,9 +1,8 @@
 // The WHUT bench configured (config/examples/whut-bench.yaml: 144 m of steel at 10 Hz, a grid
 // with model sub-steps) replaying its three real leak-free recordings (tests/data/whut-bench):
 // every recording replays to its end; the summary gives the learnt friction and meter offset and
-// the samples the recorder missed. Run 1 raises no alarm and no fault. Runs 2 and 4 still raise
-// a false alarm (the meters' differential offset and the outlet meter's spike bursts:
-// docs/accuracy.md §5, "The real bench configured"); issue 13 keeps that open.
+// the samples the recorder missed. None raises an alarm or a fault (docs/accuracy.md §5, "The
+// real bench configured").
 
 #include <cmath>
 #include <string>
@@ -49,14 +48,21 @@ TEST(RealBench, RunOneReplaysWithoutAlarmOrFault) {
     EXPECT_GT(*s.flow_offset_m3s, -2e-5);
 }
 
-TEST(RealBench, EveryRunReplaysToItsEnd) {
+TEST(RealBench, RunsTwoAndFourReplayWithoutAlarmOrFault) {
+    // Run 2's outlet-meter spikes (one at 300.7 s whose tail lasts 0.9 s) and run 4's burst of
+    // three in 3 s (373–376 s) are bridged, not taken for new levels; run 4's threshold, learnt
+    // from a minute of Φ, stays below what the offset's uncertainty explains.
     for (const char* run : {"run2-2pumps.csv", "run4-4pumps.csv"}) {
         SCOPED_TRACE(run);
         const sim::RunSummary s = replay(run);
         EXPECT_GT(s.samples, 6000);
+        EXPECT_TRUE(s.alarm_times_s.empty()) << s.alarm_times_s.front();
         EXPECT_TRUE(s.faults.empty()) << s.faults.front();
-        EXPECT_TRUE(s.friction && std::isfinite(*s.friction));
-        EXPECT_TRUE(s.flow_offset_m3s && std::isfinite(*s.flow_offset_m3s));
+        ASSERT_TRUE(s.friction && std::isfinite(*s.friction));
+        ASSERT_TRUE(s.flow_offset_m3s && std::isfinite(*s.flow_offset_m3s));
+        // Q_in above Q_out in both (tests/data/whut-bench/README.md): positive learnt offsets.
+        EXPECT_GT(*s.flow_offset_m3s, 0.0);
+        EXPECT_LT(*s.flow_offset_m3s, 3e-5);
     }
 }
 

@@ -212,6 +212,14 @@ Estimate Engine::step(const Sample& s) {
             const double floor = phi_of_leak(config_.threshold_floor_leak_fraction, q_op);
             if (l.phi_valid && l.phi_seconds >= config_.threshold_min_s) {
                 threshold_ = std::min(floor, l.phi_mean - config_.threshold_sigmas * l.phi_std);
+                // What the offset's uncertainty alone makes of Φ, which a short stretch of Φ
+                // has not yet shown: an error e ~ N(0, σ_δ²) left on the residuals gives
+                // Φ ≈ −(m+1)·e²/4, whose mean − k·std is −(m+1)·σ_δ²/4·(1 + √2·k)
+                // (docs/algorithm.md, "The alarm threshold").
+                if (config_.learn_flow_offset && l.offset_valid)
+                    threshold_ =
+                        std::min(threshold_, phi_of_leak(1.0, l.flow_offset_std) *
+                                                 (1.0 + std::sqrt(2.0) * config_.threshold_sigmas));
             } else {
                 threshold_ = phi_of_leak(config_.threshold_default_leak_fraction, q_op);
             }

@@ -121,6 +121,35 @@ TEST(SignalValidator, ASpikesTailBelowTheFixedStepIsASpikeAgainstTheLearntNoise)
                   core::ChannelStatus::ok);
 }
 
+TEST(SignalValidator, ADecayingTailLongerThanThePersistenceIsNoNewLevel) {
+    // The bench's outlet meter (run 4 at 373 s): a spike to 3 times the flow decaying by about
+    // half each sample, 9 samples above the noise with spike_samples 5. Each suspect value moves
+    // from the last by more than the spike band until it is back near the flow, so none is
+    // taken for a new level, and the flow it comes back to is judged against the old one.
+    core::SignalCheckParams p{
+        .min = -0.0001, .max = 0.0018, .max_step = 0.0005, .spike_samples = 5};
+    p.spike_sigmas = 10.0;
+    core::SignalValidator v(p);
+    std::mt19937_64 rng(7);
+    std::normal_distribution<double> n(0.0, 1e-6);
+    for (int k = 0; k < 500; ++k)
+        ASSERT_EQ(v.check(0.000434 + n(rng), core::ChannelStatus::ok), core::ChannelStatus::ok);
+    const double band = 10.0 * v.rms_step();
+    int flagged = 0;
+    for (double excess = 1.0e-3; excess > 2.0 * band; excess *= 0.53) {
+        EXPECT_EQ(v.check(0.000434 + excess, core::ChannelStatus::ok), core::ChannelStatus::spike)
+            << excess;
+        ++flagged;
+    }
+    EXPECT_GT(flagged, p.spike_samples);
+    EXPECT_EQ(v.check(0.000434 + n(rng), core::ChannelStatus::ok), core::ChannelStatus::ok);
+    // A step to a new level that stays there is one after spike_samples, as before.
+    for (int k = 1; k < p.spike_samples; ++k)
+        EXPECT_EQ(v.check(0.000534 + n(rng), core::ChannelStatus::ok), core::ChannelStatus::spike);
+    EXPECT_EQ(v.check(0.000534 + n(rng), core::ChannelStatus::ok), core::ChannelStatus::ok);
+    EXPECT_EQ(v.check(0.000534 + n(rng), core::ChannelStatus::ok), core::ChannelStatus::ok);
+}
+
 TEST(SignalValidator, AQuantisedSignalIsNotStuckWhereItRepeatsItselfByNature) {
     core::SignalCheckParams p;
     p.stuck_samples = 85;
@@ -218,6 +247,33 @@ TEST(EngineThreshold, TheDefaultFollowsTheFlowUntilTheLearntOneEngages) {
     }
     // Learnt: Φ's spread is tiny here, so the floor (0.39 % of the flow) rules.
     EXPECT_NEAR(e.threshold / (-11.0 * std::pow(0.0039 * q / 2, 2)), 1.0, 0.01);
+    EXPECT_EQ(e.state, core::EngineState::monitoring);
+}
+
+TEST(EngineThreshold, TheOffsetsUncertaintyKeepsTheLearntThresholdBelowWhatItExplains) {
+    // Noisy meters (σ = 1 % of the flow on each) and a short learning: Φ's own spread over
+    // its first seconds is small, but the offset learnt from so little data may be off by
+    // σ_δ, and an error e left on the residuals gives Φ ≈ −(m+1)·e²/4. The threshold stays at
+    // or below that term's mean − k·std, −(m+1)·σ_δ²/4·(1 + √2·k).
+    auto cfg = quick_learning(20.0);
+    core::Engine engine(cfg);
+    const double q = test::dw_flow(cfg.pipe, 0.019, 5.0, 2.0);
+    std::mt19937_64 rng(11);
+    std::normal_distribution<double> n(0.0, 0.01 * q);
+    core::Estimate e;
+    bool engaged = false;
+    for (int k = 0; k < 2500; ++k) {
+        e = engine.step(
+            test::steady_sample(k * cfg.sample_period_s, q + n(rng), q + n(rng), 5.0, 2.0));
+        const core::LearntState l = engine.learnt();
+        if (!l.phi_valid || l.phi_seconds < cfg.threshold_min_s) continue;
+        engaged = true;
+        const double bound =
+            -11.0 * l.flow_offset_std * l.flow_offset_std / 4.0 * (1.0 + std::sqrt(2.0) * 20.0);
+        ASSERT_GT(l.flow_offset_std, 0.0);
+        EXPECT_LE(e.threshold, bound * (1.0 - 1e-9)) << k;
+    }
+    EXPECT_TRUE(engaged);
     EXPECT_EQ(e.state, core::EngineState::monitoring);
 }
 

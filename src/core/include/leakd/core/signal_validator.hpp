@@ -57,16 +57,17 @@ class SignalValidator {
             if (repeats_ + 1 >= stuck_limit()) return ChannelStatus::stuck;
         }
         const double step = has_good_ ? v - last_good_ : 0.0;
-        const bool too_big = p_.max_step > 0.0 && std::abs(step) > p_.max_step;
-        const double floor = p_.spike_floor_fraction * std::abs(last_good_);
-        const bool unlike =
-            p_.spike_sigmas > 0.0 && steps_ >= warmup_steps &&
-            step * step > p_.spike_sigmas * p_.spike_sigmas * std::max(ms_step_, floor * floor);
-        if (has_good_ && (too_big || unlike)) {
-            // A jump that persists for spike_samples is a new level (after a repair, say).
-            if (++jump_samples_ < std::max(p_.spike_samples, 1)) return ChannelStatus::spike;
+        if (has_good_ && implausible(step)) {
+            // A jump is a new level (after a repair, say) once it has settled: spike_samples
+            // suspect values in a row, each a plausible step from the one before. A spike's
+            // decaying tail moves by more than that every sample until it is back near the
+            // old level, so it is never taken for a new level (docs/algorithm.md, "Spikes").
+            const bool settled = settle_run_ > 0 && !implausible(v - last_suspect_);
+            settle_run_ = settled ? settle_run_ + 1 : 1;
+            last_suspect_ = v;
+            if (settle_run_ < std::max(p_.spike_samples, 1)) return ChannelStatus::spike;
         }
-        jump_samples_ = 0;
+        settle_run_ = 0;
         if (has_good_ && p_.spike_sigmas > 0.0) learn_step(step);
         last_good_ = v;
         has_good_ = true;
@@ -91,7 +92,7 @@ class SignalValidator {
 
     void reset() {
         has_last_ = has_good_ = false;
-        repeats_ = jump_samples_ = 0;
+        repeats_ = settle_run_ = 0;
     }
 
     static constexpr std::size_t warmup_steps = 32;
@@ -103,11 +104,23 @@ class SignalValidator {
     bool has_last_ = false;
     bool has_good_ = false;
     int repeats_ = 0;
-    int jump_samples_ = 0;
+    int settle_run_ = 0;  ///< suspect values in a row, each a plausible step from the last
+    double last_suspect_ = 0.0;
     double ms_step_ = 0.0;  ///< mean square of the good steps, robust
     std::size_t steps_ = 0;
     double repeat_fraction_ = 0.0;  ///< chance that a live sample repeats the last one
     std::size_t repeat_count_ = 0;
+
+    /// A step no physical signal makes in one sample: beyond max_step, or beyond spike_sigmas
+    /// times the learnt RMS step (taken as at least spike_floor_fraction of the value).
+    [[nodiscard]] bool implausible(double step) const {
+        const bool too_big = p_.max_step > 0.0 && std::abs(step) > p_.max_step;
+        const double floor = p_.spike_floor_fraction * std::abs(last_good_);
+        const bool unlike =
+            p_.spike_sigmas > 0.0 && steps_ >= warmup_steps &&
+            step * step > p_.spike_sigmas * p_.spike_sigmas * std::max(ms_step_, floor * floor);
+        return too_big || unlike;
+    }
 
     void learn_repeat(bool repeat) {
         ++repeat_count_;
