@@ -1,4 +1,5 @@
 add_subdirectory(unit)
+add_subdirectory(link)
 add_subdirectory(hil)
 add_subdirectory(comedi-vm)
 if(LEAKD_BUILD_BENCH)

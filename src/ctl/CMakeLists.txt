@@ -1,7 +1,7 @@
 # leakctl. leakd_ctl holds the connection and the formatting, so that tests use them.
 add_library(leakd_ctl src/connection.cpp src/formatting.cpp)
 target_include_directories(leakd_ctl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(leakd_ctl PUBLIC leakd_common PRIVATE leakd_warnings)
+target_link_libraries(leakd_ctl PUBLIC leakd_protocol PRIVATE leakd_warnings)
 
 add_executable(leakctl src/leakctl_main.cpp)
 target_link_libraries(leakctl PRIVATE leakd_ctl CLI11::CLI11 leakd_warnings)

@@ -28,12 +28,12 @@
 #include <unistd.h>
 #include <vector>
 
-#include "leakd/common/config.hpp"
-#include "leakd/common/scenario.hpp"
+#include "leakd/config/config.hpp"
 #include "leakd/core/engine.hpp"
 #include "leakd/hal/comedi_daq.hpp"
 #include "leakd/hal/input_conversion.hpp"
 #include "leakd/hal/valve_outputs.hpp"
+#include "leakd/scenario/scenario.hpp"
 #include "lockstep.hpp"
 #include "loopback_wires.hpp"
 

@@ -14,10 +14,10 @@
 #include <string>
 #include <vector>
 
-#include "leakd/common/config.hpp"
-#include "leakd/common/scenario.hpp"
+#include "leakd/config/config.hpp"
 #include "leakd/hal/valve_outputs.hpp"
 #include "leakd/plant/plant.hpp"
+#include "leakd/scenario/scenario.hpp"
 #include "lockstep.hpp"
 #include "loopback_wires.hpp"
 

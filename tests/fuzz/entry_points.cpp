@@ -13,13 +13,13 @@
 #include <unistd.h>
 #include <variant>
 
-#include <leakd/common/config.hpp>
-#include <leakd/common/config_error.hpp>
-#include <leakd/common/protocol.hpp>
-#include <leakd/common/recording_reader.hpp>
-#include <leakd/common/scenario.hpp>
+#include <leakd/config/config.hpp>
+#include <leakd/config/config_error.hpp>
 #include <leakd/core/engine.hpp>
 #include <leakd/daemon/client_connection.hpp>
+#include <leakd/protocol/protocol.hpp>
+#include <leakd/recording/recording_reader.hpp>
+#include <leakd/scenario/scenario.hpp>
 
 namespace leakd::fuzz {
 namespace {

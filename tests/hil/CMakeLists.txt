@@ -17,7 +17,7 @@ leakd_add_test(test_hil_leakd SOURCES test_leakd_workflow.cpp leakd_process.cpp
 # clock jumps and overruns, recording faults, SIGKILL and restart, configuration errors.
 # The real-clock cases (FaultsClock) run alone: they count deadline misses.
 leakd_add_test(test_hil_faults SOURCES test_faults.cpp leakd_process.cpp
-               LIBS leakd_common nlohmann_json::nlohmann_json LABELS hil
+               LIBS leakd_recording nlohmann_json::nlohmann_json LABELS hil
                SERIAL_TESTS "FaultsClock.*")
 
 foreach(t test_hil_leakd test_hil_faults)

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <map>
 
-#include "leakd/common/scenario.hpp"
+#include "leakd/scenario/scenario.hpp"
 
 namespace leakd::test {
 

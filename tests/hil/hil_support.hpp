@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "leakd/common/config.hpp"
+#include "leakd/config/config.hpp"
 #include "leakd/plant/scenario.hpp"
 #include "leakd/sim/scenario_run.hpp"
 #include "leakd/sim/sweep.hpp"

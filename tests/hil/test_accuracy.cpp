@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 
 #include "hil_support.hpp"
-#include "leakd/common/scenario.hpp"
 #include "leakd/plant/plant.hpp"
+#include "leakd/scenario/scenario.hpp"
 
 using namespace leakd;
 

@@ -27,7 +27,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "leakd/common/recording_reader.hpp"
+#include "leakd/recording/recording_reader.hpp"
 #include "leakd_process.hpp"
 
 namespace {

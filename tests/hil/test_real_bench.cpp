@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "leakd/common/config.hpp"
+#include "leakd/config/config.hpp"
 #include "leakd/core/engine_config.hpp"
 #include "leakd/sim/scenario_run.hpp"
 

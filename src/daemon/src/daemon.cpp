@@ -8,7 +8,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include "leakd/common/config_error.hpp"
+#include "leakd/config/config_error.hpp"
 #include "leakd/daemon/logging.hpp"
 #include "leakd/daemon/recorder.hpp"
 #include "leakd/daemon/rt_loop.hpp"

@@ -3,11 +3,11 @@
 
 #include "leakd/daemon/daq_factory.hpp"
 
-#include "leakd/common/config_error.hpp"
-#include "leakd/common/scenario.hpp"
+#include "leakd/config/config_error.hpp"
 #include "leakd/hal/comedi_daq.hpp"
 #include "leakd/hal/replay_daq.hpp"
 #include "leakd/hal/sim_daq.hpp"
+#include "leakd/scenario/scenario.hpp"
 
 namespace leakd::daemon {
 

@@ -5,7 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "leakd/common/config_error.hpp"
+#include "leakd/config/config_error.hpp"
 #include "leakd/daemon/daemon.hpp"
 
 namespace leakd::daemon {

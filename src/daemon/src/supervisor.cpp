@@ -16,7 +16,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include "leakd/common/config_error.hpp"
+#include "leakd/config/config_error.hpp"
 #include "leakd/daemon/config_fingerprint.hpp"
 #include "leakd/daemon/status_report.hpp"
 

@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "leakd/common/protocol.hpp"
+#include "leakd/protocol/protocol.hpp"
 
 namespace leakd::sim {
 

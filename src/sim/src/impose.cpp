@@ -12,11 +12,11 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "leakd/common/config_error.hpp"
-#include "leakd/common/recording_reader.hpp"
-#include "leakd/common/scenario.hpp"
+#include "leakd/config/config_error.hpp"
 #include "leakd/hal/daq.hpp"
 #include "leakd/plant/plant.hpp"
+#include "leakd/recording/recording_reader.hpp"
+#include "leakd/scenario/scenario.hpp"
 
 namespace leakd::sim {
 namespace {

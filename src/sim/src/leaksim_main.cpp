@@ -15,11 +15,11 @@
 
 #include <CLI/CLI.hpp>
 
-#include "leakd/common/config.hpp"
-#include "leakd/common/config_error.hpp"
-#include "leakd/common/scenario.hpp"
+#include "leakd/config/config.hpp"
+#include "leakd/config/config_error.hpp"
 #include "leakd/hal/daq.hpp"
 #include "leakd/plant/plant.hpp"
+#include "leakd/scenario/scenario.hpp"
 #include "leakd/sim/impose.hpp"
 #include "leakd/sim/scenario_run.hpp"
 #include "leakd/sim/sweep.hpp"

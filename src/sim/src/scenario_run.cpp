@@ -5,9 +5,9 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "leakd/common/scenario.hpp"
 #include "leakd/hal/replay_daq.hpp"
 #include "leakd/hal/sim_daq.hpp"
+#include "leakd/scenario/scenario.hpp"
 #include "leakd/sim/event_log.hpp"
 #include "leakd/sim/offline_loop.hpp"
 #include "leakd/sim/recording_file.hpp"

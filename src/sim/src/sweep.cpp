@@ -10,8 +10,8 @@
 #include <stdexcept>
 #include <thread>
 
-#include "leakd/common/scenario.hpp"
 #include "leakd/plant/plant.hpp"
+#include "leakd/scenario/scenario.hpp"
 #include "leakd/sim/scenario_run.hpp"
 
 namespace leakd::sim {

@@ -20,9 +20,9 @@
 
 #include <gtest/gtest.h>
 
-#include <leakd/common/config.hpp>
-#include <leakd/common/config_error.hpp>
-#include <leakd/common/protocol.hpp>
+#include <leakd/config/config.hpp>
+#include <leakd/config/config_error.hpp>
+#include <leakd/protocol/protocol.hpp>
 
 #include "entry_points.hpp"
 

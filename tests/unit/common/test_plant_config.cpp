@@ -1,4 +1,4 @@
-// The `plant:` section (src/common/src/plant_config.cpp) and config/prototype-sim.yaml.
+// The `plant:` section (src/config/src/plant_config.cpp) and config/prototype-sim.yaml.
 
 #include <fstream>
 #include <regex>
@@ -8,9 +8,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "leakd/common/config.hpp"
-#include "leakd/common/config_error.hpp"
-#include "leakd/common/scenario.hpp"
+#include "leakd/config/config.hpp"
+#include "leakd/config/config_error.hpp"
+#include "leakd/scenario/scenario.hpp"
 
 using leakd::common::ConfigError;
 using leakd::common::load_config;

@@ -1,4 +1,4 @@
-// Scenario files (CONTRACTS.md §3; src/common/src/scenario_loader.cpp): the shipped scenarios
+// Scenario files (CONTRACTS.md §3; src/scenario/src/scenario_loader.cpp): the shipped scenarios
 // and every class of bad input, each naming file, line and key.
 
 #include <cmath>
@@ -10,9 +10,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "leakd/common/config.hpp"
-#include "leakd/common/config_error.hpp"
-#include "leakd/common/scenario.hpp"
+#include "leakd/config/config.hpp"
+#include "leakd/config/config_error.hpp"
+#include "leakd/scenario/scenario.hpp"
 
 using leakd::common::ConfigError;
 using leakd::common::load_scenario;

@@ -5,7 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "leakd/common/yaml_reader.hpp"
+#include "leakd/config/yaml_reader.hpp"
 
 using leakd::common::ConfigError;
 using leakd::common::Range;

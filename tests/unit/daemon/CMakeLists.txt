@@ -18,7 +18,8 @@ target_compile_options(test_rt_allocation PRIVATE -Wno-mismatched-new-delete)
 target_include_directories(test_rt_allocation PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 
 # Its own binary: it forks and installs a seccomp filter in the child.
-leakd_add_test(test_rt_syscalls SOURCES test_rt_syscalls.cpp LIBS leakd_daemon leakd_hal_sim)
+leakd_add_test(test_rt_syscalls SOURCES test_rt_syscalls.cpp LIBS leakd_daemon leakd_hal_sim
+               leakd_scenario)
 
 # leakd in-process on the test double: the socket, its abuse, credentials, reload, systemd.
 # Serial: the abuse test asserts that no deadline is missed on the real clock.

@@ -20,9 +20,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include "fake_daq.hpp"
-#include "leakd/common/config.hpp"
-#include "leakd/common/protocol.hpp"
+#include "leakd/config/config.hpp"
 #include "leakd/daemon/daemon.hpp"
+#include "leakd/protocol/protocol.hpp"
 
 namespace leakd::test {
 

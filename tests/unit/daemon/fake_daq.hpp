@@ -13,7 +13,7 @@
 #include <sys/syscall.h>
 #include <unistd.h>
 
-#include "leakd/common/config.hpp"
+#include "leakd/config/config.hpp"
 #include "leakd/hal/daq.hpp"
 #include "leakd/hal/input_conversion.hpp"
 #include "leakd/hal/valve_outputs.hpp"

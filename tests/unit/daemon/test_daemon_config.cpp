@@ -7,8 +7,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include "config_error_of.hpp"
-#include "leakd/common/config.hpp"
-#include "leakd/common/config_error.hpp"
+#include "leakd/config/config.hpp"
+#include "leakd/config/config_error.hpp"
 
 using leakd::common::ConfigError;
 using leakd::common::parse_config;

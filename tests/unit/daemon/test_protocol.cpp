@@ -5,7 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "leakd/common/protocol.hpp"
+#include "leakd/protocol/protocol.hpp"
 
 namespace protocol = leakd::protocol;
 using protocol::json;

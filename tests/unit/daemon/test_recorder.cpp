@@ -7,8 +7,8 @@
 #include <gtest/gtest.h>
 
 #include "daemon_test_support.hpp"
-#include "leakd/common/recording_reader.hpp"
 #include "leakd/daemon/recorder.hpp"
+#include "leakd/recording/recording_reader.hpp"
 
 using namespace leakd;
 

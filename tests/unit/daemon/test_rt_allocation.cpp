@@ -12,7 +12,7 @@
 
 #include "counting_new.hpp"
 #include "fake_daq.hpp"
-#include "leakd/common/config.hpp"
+#include "leakd/config/config.hpp"
 #include "leakd/daemon/rt_loop.hpp"
 
 #if !defined(__SANITIZE_ADDRESS__)

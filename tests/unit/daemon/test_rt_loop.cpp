@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "daemon_test_support.hpp"
-#include "leakd/common/config.hpp"
+#include "leakd/config/config.hpp"
 #include "leakd/daemon/rt_loop.hpp"
 
 using namespace leakd;

@@ -25,10 +25,10 @@
 #include <gtest/gtest.h>
 
 #include "fake_daq.hpp"
-#include "leakd/common/config.hpp"
-#include "leakd/common/scenario.hpp"
+#include "leakd/config/config.hpp"
 #include "leakd/daemon/rt_loop.hpp"
 #include "leakd/hal/sim_daq.hpp"
+#include "leakd/scenario/scenario.hpp"
 
 namespace {
 

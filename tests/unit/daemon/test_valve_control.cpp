@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "leakd/common/daq_config.hpp"
+#include "leakd/config/daq_config.hpp"
 #include "leakd/daemon/valve_control.hpp"
 
 using namespace leakd;

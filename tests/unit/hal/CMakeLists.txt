@@ -6,10 +6,11 @@ leakd_add_test(test_hal
     test_replay_daq.cpp
     test_sim_daq.cpp
     test_temperature_inputs.cpp
-  LIBS leakd_hal leakd_hal_sim)
+  LIBS leakd_hal_sim leakd_hal_replay leakd_scenario)
 
 # Its own binary: it replaces the global operator new to count allocations.
-leakd_add_test(test_hal_allocation SOURCES test_hal_allocation.cpp LIBS leakd_hal leakd_hal_sim)
+leakd_add_test(test_hal_allocation SOURCES test_hal_allocation.cpp LIBS leakd_hal_sim leakd_hal_replay
+               leakd_scenario)
 # g++ 12 cannot see that the replaced operator new pairs with the replaced operator delete.
 target_compile_options(test_hal_allocation PRIVATE -Wno-mismatched-new-delete)
 # The counting operator new (tests/support/counting_new.hpp).

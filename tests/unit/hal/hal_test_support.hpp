@@ -8,8 +8,8 @@
 
 #include <gtest/gtest.h>
 
-#include "leakd/common/config.hpp"
-#include "leakd/common/config_error.hpp"
+#include "leakd/config/config.hpp"
+#include "leakd/config/config_error.hpp"
 
 namespace leakd::test {
 

@@ -13,11 +13,11 @@
 
 #include "counting_new.hpp"
 #include "hal_test_support.hpp"
-#include "leakd/common/scenario.hpp"
 #include "leakd/hal/input_conversion.hpp"
 #include "leakd/hal/replay_daq.hpp"
 #include "leakd/hal/sim_daq.hpp"
 #include "leakd/hal/valve_outputs.hpp"
+#include "leakd/scenario/scenario.hpp"
 
 namespace {
 

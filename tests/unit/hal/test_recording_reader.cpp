@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "hal_test_support.hpp"
-#include "leakd/common/recording_reader.hpp"
+#include "leakd/recording/recording_reader.hpp"
 
 namespace {
 

@@ -8,11 +8,11 @@
 #include <gtest/gtest.h>
 
 #include "hal_test_support.hpp"
-#include "leakd/common/scenario.hpp"
 #include "leakd/core/engine.hpp"
 #include "leakd/hal/input_conversion.hpp"
 #include "leakd/hal/sim_daq.hpp"
 #include "leakd/hal/valve_outputs.hpp"
+#include "leakd/scenario/scenario.hpp"
 
 namespace {
 

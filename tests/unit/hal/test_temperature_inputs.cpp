@@ -14,14 +14,14 @@
 
 #include "config_error_of.hpp"
 #include "hal_test_support.hpp"
-#include "leakd/common/recording_format.hpp"
-#include "leakd/common/recording_reader.hpp"
-#include "leakd/common/scenario.hpp"
 #include "leakd/hal/input_conversion.hpp"
 #include "leakd/hal/linear_converter.hpp"
 #include "leakd/hal/replay_daq.hpp"
 #include "leakd/hal/sim_daq.hpp"
 #include "leakd/hal/valve_outputs.hpp"
+#include "leakd/recording/recording_format.hpp"
+#include "leakd/recording/recording_reader.hpp"
+#include "leakd/scenario/scenario.hpp"
 
 namespace {
 

@@ -15,10 +15,10 @@
 
 #include <gtest/gtest.h>
 
-#include "leakd/common/config.hpp"
-#include "leakd/common/recording_reader.hpp"
-#include "leakd/common/scenario.hpp"
+#include "leakd/config/config.hpp"
 #include "leakd/plant/plant.hpp"
+#include "leakd/recording/recording_reader.hpp"
+#include "leakd/scenario/scenario.hpp"
 #include "leakd/sim/impose.hpp"
 #include "leakd/sim/scenario_run.hpp"
 

@@ -8,7 +8,7 @@
 #include <limits>
 #include <optional>
 
-#include "leakd/common/daq_config.hpp"
+#include "leakd/config/daq_config.hpp"
 #include "leakd/core/sample.hpp"
 #include "leakd/hal/daq.hpp"
 

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "leakd/common/daq_config.hpp"
+#include "leakd/config/daq_config.hpp"
 #include "leakd/core/sample.hpp"
 
 namespace leakd::hal {

@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-#include "leakd/common/daq_config.hpp"
+#include "leakd/config/daq_config.hpp"
 #include "leakd/hal/daq.hpp"
 
 namespace leakd::hal {

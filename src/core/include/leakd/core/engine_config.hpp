@@ -1,5 +1,5 @@
 #pragma once
-// Everything the engine needs, as plain values (loaded from YAML by src/common).
+// Everything the engine needs, as plain values (loaded from YAML by src/config).
 
 #include <array>
 #include <vector>

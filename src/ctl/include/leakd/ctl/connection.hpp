@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "leakd/common/protocol.hpp"
+#include "leakd/protocol/protocol.hpp"
 
 namespace leakd::ctl {
 

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "leakd/common/protocol.hpp"
+#include "leakd/protocol/protocol.hpp"
 
 namespace leakd::ctl {
 

@@ -13,8 +13,8 @@
 #include <sys/types.h>
 #include <vector>
 
-#include "leakd/common/protocol.hpp"
 #include "leakd/daemon/peer_credentials.hpp"
+#include "leakd/protocol/protocol.hpp"
 
 namespace leakd::daemon {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "leakd/common/config.hpp"
+#include "leakd/config/config.hpp"
 #include "leakd/hal/daq.hpp"
 
 namespace leakd::daemon {

@@ -3,7 +3,7 @@
 
 #include <memory>
 
-#include "leakd/common/config.hpp"
+#include "leakd/config/config.hpp"
 #include "leakd/hal/daq.hpp"
 
 namespace leakd::daemon {

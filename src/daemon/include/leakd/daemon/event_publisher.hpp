@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "leakd/common/protocol.hpp"
 #include "leakd/daemon/snapshot.hpp"
+#include "leakd/protocol/protocol.hpp"
 
 namespace leakd::daemon {
 

@@ -13,7 +13,7 @@
 
 #include <spdlog/logger.h>
 
-#include "leakd/common/daemon_config.hpp"
+#include "leakd/config/daemon_config.hpp"
 
 namespace leakd::daemon {
 

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "leakd/common/daemon_config.hpp"
-#include "leakd/common/recording_format.hpp"
+#include "leakd/config/daemon_config.hpp"
 #include "leakd/daemon/snapshot.hpp"
+#include "leakd/recording/recording_format.hpp"
 
 namespace leakd::daemon {
 

@@ -16,7 +16,7 @@
 
 #include <boost/lockfree/spsc_queue.hpp>
 
-#include "leakd/common/config.hpp"
+#include "leakd/config/config.hpp"
 #include "leakd/core/engine.hpp"
 #include "leakd/daemon/cycle_clock.hpp"
 #include "leakd/daemon/latency_histogram.hpp"

@@ -8,7 +8,7 @@
 #include <thread>
 #include <vector>
 
-#include "leakd/common/daemon_config.hpp"
+#include "leakd/config/daemon_config.hpp"
 #include "leakd/daemon/rt_loop.hpp"
 
 namespace leakd::daemon {

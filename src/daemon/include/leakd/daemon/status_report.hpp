@@ -6,13 +6,13 @@
 #include <string>
 #include <vector>
 
-#include "leakd/common/config.hpp"
-#include "leakd/common/protocol.hpp"
+#include "leakd/config/config.hpp"
 #include "leakd/daemon/recorder.hpp"
 #include "leakd/daemon/rt_loop.hpp"
 #include "leakd/daemon/rt_thread.hpp"
 #include "leakd/daemon/snapshot.hpp"
 #include "leakd/daemon/systemd_notifier.hpp"
+#include "leakd/protocol/protocol.hpp"
 
 namespace leakd::daemon {
 

@@ -14,7 +14,7 @@
 #include <sys/types.h>
 #include <vector>
 
-#include "leakd/common/config.hpp"
+#include "leakd/config/config.hpp"
 #include "leakd/daemon/client_connection.hpp"
 #include "leakd/daemon/event_publisher.hpp"
 #include "leakd/daemon/logging.hpp"

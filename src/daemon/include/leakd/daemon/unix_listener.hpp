@@ -5,7 +5,7 @@
 #include <string>
 #include <sys/types.h>
 
-#include "leakd/common/daemon_config.hpp"
+#include "leakd/config/daemon_config.hpp"
 
 namespace leakd::daemon {
 

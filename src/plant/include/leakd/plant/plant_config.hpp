@@ -1,7 +1,7 @@
 #pragma once
 // Everything the simulated plant needs, as plain values in SI units: the pipe as the plant sees
 // it, its boundaries, leak valves, friction law, sensor models and the DAQ's encoding. Loaded
-// from the `plant:` section of the configuration (src/common/src/plant_config.cpp); the member
+// from the `plant:` section of the configuration (src/config/src/plant_config.cpp); the member
 // initialisers are the prototype's values (docs/plant.md says how each was chosen) so that a
 // configuration need only state what differs.
 

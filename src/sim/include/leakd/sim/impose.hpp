@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "leakd/common/config.hpp"
+#include "leakd/config/config.hpp"
 #include "leakd/core/sample.hpp"
 #include "leakd/plant/scenario.hpp"
 #include "leakd/sim/run_summary.hpp"

@@ -6,7 +6,7 @@
 #include <array>
 #include <string_view>
 
-#include "leakd/common/config.hpp"
+#include "leakd/config/config.hpp"
 #include "leakd/core/engine.hpp"
 #include "leakd/hal/daq.hpp"
 #include "leakd/hal/input_conversion.hpp"

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "leakd/common/recording_format.hpp"
 #include "leakd/hal/input_conversion.hpp"
+#include "leakd/recording/recording_format.hpp"
 
 namespace leakd::sim {
 

@@ -5,7 +5,7 @@
 #include <functional>
 #include <string>
 
-#include "leakd/common/config.hpp"
+#include "leakd/config/config.hpp"
 #include "leakd/hal/daq.hpp"
 #include "leakd/plant/plant.hpp"
 #include "leakd/plant/scenario.hpp"

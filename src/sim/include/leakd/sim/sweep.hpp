@@ -10,7 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "leakd/common/config.hpp"
+#include "leakd/config/config.hpp"
 #include "leakd/plant/scenario.hpp"
 #include "leakd/sim/impose.hpp"
 #include "leakd/sim/run_summary.hpp"

@@ -1,0 +1,24 @@
+# cmake -DCLOSURE=file -DFORBIDDEN="a;b" -DBINARY=path -DSYMBOLS=regex -DNM=nm -P check_link.cmake
+# Fails when the program's link closure (written at configure time by tests/link) names one of
+# FORBIDDEN, or when its binary defines a symbol matching SYMBOLS (nm -C): the first catches a
+# library linked by mistake, the second code of it that was actually pulled in.
+file(STRINGS "${CLOSURE}" closure)
+set(found)
+foreach(lib IN LISTS FORBIDDEN)
+  if(lib IN_LIST closure)
+    list(APPEND found ${lib})
+  endif()
+endforeach()
+if(found)
+  message(FATAL_ERROR "${BINARY} links ${found} (its link closure: ${closure})")
+endif()
+execute_process(COMMAND ${NM} -C --defined-only "${BINARY}" OUTPUT_VARIABLE symbols
+                RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "${NM} failed on ${BINARY}")
+endif()
+string(REGEX MATCH "[^\n]*(${SYMBOLS})[^\n]*" hit "${symbols}")
+if(hit)
+  message(FATAL_ERROR "${BINARY} holds code it should not link: ${hit}")
+endif()
+message(STATUS "${BINARY}: none of ${FORBIDDEN} linked, no symbol matching ${SYMBOLS}")
