@@ -1,6 +1,7 @@
-# leakd_hal_comedi: ComediDaq, the real board through comedilib. libcomedi is linked statically
-# (Debian ships only libcomedi.a), which also lets the comedi-vm test run in a bare initramfs.
-add_library(leakd_hal_comedi comedi_daq.cpp)
+# leakd_hal_comedi: the comedi driver, ComediDaq, the real board through comedilib. libcomedi is
+# linked statically (Debian ships only libcomedi.a), which also lets the comedi-vm test run in a
+# bare initramfs; a program that registers only the driver's settings pulls none of it in.
+add_library(leakd_hal_comedi comedi_daq.cpp comedi_driver.cpp comedi_settings.cpp)
 add_library(leakd::hal_comedi ALIAS leakd_hal_comedi)
 target_include_directories(leakd_hal_comedi PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(leakd_hal_comedi PUBLIC leakd_hal PkgConfig::COMEDI PRIVATE leakd_warnings)

@@ -69,7 +69,7 @@ struct Calibration {
 };
 
 /// The calibration file: the configured one, else comedilib's default path for the device.
-void load_calibration(comedi_t* dev, const common::DaqConfig& c, Calibration& out) {
+void load_calibration(comedi_t* dev, const ComediSettings& c, Calibration& out) {
     if (!c.calibration_file.empty()) {
         out.path = c.calibration_file;
     } else if (char* p = comedi_get_default_calibration_path(dev)) {
@@ -96,7 +96,8 @@ double evaluate(const comedi_polynomial_t& p, double x) {
 
 }  // namespace
 
-ComediDaq::ComediDaq(const common::DaqConfig& config) : config_(config) {
+ComediDaq::ComediDaq(const common::DaqConfig& config)
+    : config_(config), settings_(config.settings<ComediSettings>()) {
     if (config_.outputs.size() > max_outputs)
         throw DaqError("comedi: " + std::to_string(config_.outputs.size()) +
                        " outputs configured; at most " + std::to_string(max_outputs));
@@ -120,7 +121,7 @@ bool ComediDaq::is_lost(int err) noexcept {
 
 void ComediDaq::configure() {
     close();
-    const std::string& path = config_.device;
+    const std::string& path = settings_.device;
     dev_ = comedi_open(path.c_str());
     if (!dev_) throw DaqError("comedi: cannot open " + path + ": " + comedi_error());
     // From here, a failure closes the device again.
@@ -181,7 +182,7 @@ void ComediDaq::configure() {
         ch.maxdata = comedi_get_maxdata(dev_, sd, chan);
         if (ch.maxdata == 0) throw DaqError("comedi: " + path + ": " + where + ": maxdata is 0");
         if (!cal_loaded) {
-            load_calibration(dev_, config_, cal);
+            load_calibration(dev_, settings_, cal);
             cal_loaded = true;
         }
         if (flags & SDF_SOFT_CALIBRATED) {
@@ -202,7 +203,7 @@ void ComediDaq::configure() {
                 if (comedi_apply_parsed_calibration(dev_, sd, chan, ch.range, ch.aref, cal.cal) < 0)
                     throw DaqError("comedi: " + path + ": " + where + ": applying " + cal.path +
                                    " failed: " + comedi_error());
-            } else if (config_.require_calibration) {
+            } else if (settings_.require_calibration) {
                 throw DaqError("comedi: " + path + ": no calibration file" +
                                (cal.path.empty() ? std::string() : " at " + cal.path) +
                                " and daq.require_calibration is set: run comedi_calibrate " +
@@ -242,7 +243,7 @@ void ComediDaq::configure() {
               config_.ao_aref, COMEDI_FROM_PHYSICAL, ao_[i]);
     }
 
-    if (config_.lock) {
+    if (settings_.lock) {
         if (comedi_lock(dev_, static_cast<unsigned>(ai_subdev_)) < 0)
             throw DaqError("comedi: " + path + ": cannot lock AI subdevice " +
                            std::to_string(ai_subdev_) +
@@ -262,8 +263,8 @@ void ComediDaq::configure() {
 }
 
 void ComediDaq::build_read_list() {
-    const bool settle = config_.settle_s > 0.0;
-    wait_ns_ = static_cast<lsampl_t>(std::lround(config_.settle_s * 1e9));
+    const bool settle = settings_.settle_s > 0.0;
+    wait_ns_ = static_cast<lsampl_t>(std::lround(settings_.settle_s * 1e9));
     std::size_t k = 0;
     for (std::size_t i = 0; i < max_ai_inputs; ++i) {
         if (!ai_used_[i]) continue;
@@ -308,11 +309,12 @@ void ComediDaq::build_write_list() {
 }
 
 void ComediDaq::activate(const OutputFrame& safe) {
-    if (!dev_) throw DaqError("comedi: " + config_.device + ": activate() before configure()");
+    if (!dev_) throw DaqError("comedi: " + settings_.device + ": activate() before configure()");
     safe_ = safe;
     const IoResult r = write(safe);
     if (!r.ok())
-        throw DaqError("comedi: " + config_.device + ": writing the safe outputs: " + error_.str());
+        throw DaqError("comedi: " + settings_.device +
+                       ": writing the safe outputs: " + error_.str());
     active_ = true;
 }
 
@@ -324,7 +326,7 @@ void ComediDaq::deactivate(const OutputFrame& safe) noexcept {
 
 IoResult ComediDaq::fail(IoResult r, const char* what) noexcept {
     const char* text = comedi_strerror(r.error);
-    error_.set("comedi: %s: %s failed: %s (errno %d)", config_.device.c_str(), what,
+    error_.set("comedi: %s: %s failed: %s (errno %d)", settings_.device.c_str(), what,
                text ? text : "unknown error", r.error);
     return r;
 }
@@ -335,7 +337,7 @@ IoResult ComediDaq::read(InputFrame& in) noexcept {
     in.t_s = std::numeric_limits<double>::quiet_NaN();
     if (!dev_) {
         ++counters_.read_failures;
-        error_.set("comedi: %s: not open", config_.device.c_str());
+        error_.set("comedi: %s: not open", settings_.device.c_str());
         return {IoStatus::device_lost, ENODEV};
     }
     int err = 0;
@@ -372,7 +374,7 @@ IoResult ComediDaq::write(const OutputFrame& out) noexcept {
     ++counters_.writes;
     if (!dev_) {
         ++counters_.write_failures;
-        error_.set("comedi: %s: not open", config_.device.c_str());
+        error_.set("comedi: %s: not open", settings_.device.c_str());
         return {IoStatus::device_lost, ENODEV};
     }
     if (ao_count_ == 0) return {};

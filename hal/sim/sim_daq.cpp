@@ -10,7 +10,11 @@ namespace leakd::hal {
 
 SimDaq::SimDaq(const common::DaqConfig& daq, const plant::PlantConfig& plant,
                plant::Scenario scenario, double sample_period_s)
-    : daq_(daq), plant_config_(plant), scenario_(std::move(scenario)), dt_(sample_period_s) {
+    : daq_(daq),
+      sim_(daq.settings<SimSettings>()),
+      plant_config_(plant),
+      scenario_(std::move(scenario)),
+      dt_(sample_period_s) {
     if (daq_.outputs.size() > max_outputs)
         throw DaqError("sim: " + std::to_string(daq_.outputs.size()) +
                        " outputs configured; at most " + std::to_string(max_outputs));
@@ -40,7 +44,7 @@ void SimDaq::configure() {
 }
 
 bool SimDaq::lost_at(std::uint64_t c) const noexcept {
-    const auto& f = daq_.sim;
+    const auto& f = sim_;
     if (f.lost_at_cycle < 0) return false;
     const auto from = static_cast<std::uint64_t>(f.lost_at_cycle);
     return c >= from && c < from + static_cast<std::uint64_t>(f.lost_for_cycles);
@@ -49,7 +53,7 @@ bool SimDaq::lost_at(std::uint64_t c) const noexcept {
 bool SimDaq::error_at(std::uint64_t c) const noexcept {
     // The last `error_burst` reads of every block of `error_every_n` fail: with a burst of
     // one, exactly every n-th read.
-    const auto& f = daq_.sim;
+    const auto& f = sim_;
     if (f.error_every_n <= 0) return false;
     const auto from = static_cast<std::uint64_t>(f.errors_from_cycle);
     if (c < from) return false;
@@ -58,7 +62,7 @@ bool SimDaq::error_at(std::uint64_t c) const noexcept {
 }
 
 bool SimDaq::slow_at(std::uint64_t c) const noexcept {
-    const auto& f = daq_.sim;
+    const auto& f = sim_;
     if (f.slow_from_cycle < 0 || !(f.slow_read_s > 0.0)) return false;
     const auto from = static_cast<std::uint64_t>(f.slow_from_cycle);
     return c >= from && c < from + static_cast<std::uint64_t>(f.slow_cycles);
@@ -89,7 +93,7 @@ IoResult SimDaq::read(InputFrame& in) noexcept {
     if (slow_at(c)) {
         // A transfer that takes too long: the cycle overruns its period (relative sleep, as a
         // slow board would hold the read).
-        const auto ns = static_cast<std::int64_t>(daq_.sim.slow_read_s * 1e9);
+        const auto ns = static_cast<std::int64_t>(sim_.slow_read_s * 1e9);
         timespec ts{static_cast<time_t>(ns / 1'000'000'000), static_cast<long>(ns % 1'000'000'000)};
         while (clock_nanosleep(CLOCK_MONOTONIC, 0, &ts, &ts) == EINTR) {
         }
@@ -98,8 +102,8 @@ IoResult SimDaq::read(InputFrame& in) noexcept {
     if (lost_) {
         ++counters_.read_failures;
         error_.set("sim: the device is gone (injected at cycle %lld for %lld cycles)",
-                   static_cast<long long>(daq_.sim.lost_at_cycle),
-                   static_cast<long long>(daq_.sim.lost_for_cycles));
+                   static_cast<long long>(sim_.lost_at_cycle),
+                   static_cast<long long>(sim_.lost_for_cycles));
         return {IoStatus::device_lost, ENODEV};
     }
     if (error_at(c)) {
@@ -168,8 +172,8 @@ bool SimDaq::reopen() {
     }
     if (lost_at(cycle_)) {
         error_.set("sim: the device is still gone (until cycle %lld, now %llu)",
-                   static_cast<long long>(daq_.sim.lost_at_cycle) +
-                       static_cast<long long>(daq_.sim.lost_for_cycles),
+                   static_cast<long long>(sim_.lost_at_cycle) +
+                       static_cast<long long>(sim_.lost_for_cycles),
                    static_cast<unsigned long long>(cycle_));
         return false;
     }

@@ -11,6 +11,7 @@ add_library(leakd_config
   src/config_loader.cpp
   src/daemon_config.cpp
   src/daq_config.cpp
+  src/daq_drivers.cpp
   src/detector_config.cpp
   src/pipe_config.cpp
   src/plant_config.cpp

@@ -26,11 +26,8 @@ target_link_libraries(leakd_daemon
   PUBLIC leakd_hal leakd_config leakd_protocol leakd_recording leakd_core Threads::Threads
   PRIVATE spdlog::spdlog CLI11::CLI11 PkgConfig::SYSTEMD yaml-cpp leakd_warnings)
 
-# The drivers leakd can run on: the board, the simulated plant, a recording.
-add_library(leakd_daq_factory src/daq_factory.cpp)
-target_link_libraries(leakd_daq_factory PUBLIC leakd_daemon leakd_hal_comedi leakd_hal_sim leakd_hal_replay
-                      leakd_scenario PRIVATE leakd_warnings)
-
 add_executable(leakd src/main.cpp)
-target_link_libraries(leakd PRIVATE leakd_daq_factory leakd_warnings)
+target_link_libraries(leakd PRIVATE leakd_daemon leakd_warnings)
+# The drivers leakd can run on (hal/CMakeLists.txt): the board, the simulated plant, a recording.
+leakd_register_drivers(leakd DRIVERS ${LEAKD_DRIVERS})
 install(TARGETS leakd RUNTIME DESTINATION ${CMAKE_INSTALL_SBINDIR})

@@ -15,4 +15,6 @@ target_link_libraries(leakd_sim PUBLIC leakd_hal_sim leakd_hal_replay leakd_hal 
 
 add_executable(leaksim src/leaksim_main.cpp)
 target_link_libraries(leaksim PRIVATE leakd_sim CLI11::CLI11 leakd_warnings)
+# `leaksim replay --driver` runs on any of them (hal/CMakeLists.txt).
+leakd_register_drivers(leaksim DRIVERS ${LEAKD_DRIVERS})
 install(TARGETS leaksim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

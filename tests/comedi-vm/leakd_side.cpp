@@ -31,6 +31,8 @@
 #include "leakd/config/config.hpp"
 #include "leakd/core/engine.hpp"
 #include "leakd/hal/comedi_daq.hpp"
+#include "leakd/hal/comedi_settings.hpp"
+#include "leakd/hal/driver_registry.hpp"
 #include "leakd/hal/input_conversion.hpp"
 #include "leakd/hal/valve_outputs.hpp"
 #include "leakd/scenario/scenario.hpp"
@@ -261,7 +263,8 @@ void fidelity(const common::DaqConfig& cfg) {
         ai.push_back(static_cast<unsigned>(i.channel));
     for (const auto& o : cfg.outputs)
         ao.push_back(static_cast<unsigned>(o.channel));
-    comedi_vm::LoopbackWires wires(cfg.device, ai, ao, cfg.ai_span.min_v, cfg.ai_span.max_v);
+    comedi_vm::LoopbackWires wires(cfg.settings<hal::ComediSettings>().device, ai, ao,
+                                   cfg.ai_span.min_v, cfg.ai_span.max_v);
     hal::ComediDaq daq(cfg);
     daq.configure();
     const hal::InputConversion conv(cfg);
@@ -337,7 +340,7 @@ void fidelity(const common::DaqConfig& cfg) {
     {
         // The settling wait: a dummy read, INSN_WAIT, the real read, in the same list.
         auto slow = cfg;
-        slow.settle_s = 50e-6;
+        slow.settings<hal::ComediSettings>().settle_s = 50e-6;
         hal::ComediDaq settled(slow);
         const std::string m = configure_error(settled);
         hal::InputFrame sf;
@@ -354,7 +357,7 @@ void fidelity(const common::DaqConfig& cfg) {
 void error_paths(const common::DaqConfig& good, const std::string& comedi_test_ko) {
     {
         auto c = good;
-        c.device = "/dev/comedi7";
+        c.settings<hal::ComediSettings>().device = "/dev/comedi7";
         hal::ComediDaq daq(c);
         const std::string m = configure_error(daq);
         std::printf("  no device: %s\n", m.c_str());
@@ -410,7 +413,7 @@ void error_paths(const common::DaqConfig& good, const std::string& comedi_test_k
     }
     {
         auto c = good;
-        c.require_calibration = true;
+        c.settings<hal::ComediSettings>().require_calibration = true;
         hal::ComediDaq daq(c);
         const std::string m = configure_error(daq);
         std::printf("  calibration: %s\n", m.c_str());
@@ -420,7 +423,7 @@ void error_paths(const common::DaqConfig& good, const std::string& comedi_test_k
     {
         // The lock: a second locking user is refused; a non-locking one cannot transfer.
         auto locked = good;
-        locked.lock = true;
+        locked.settings<hal::ComediSettings>().lock = true;
         hal::ComediDaq a(locked);
         check(configure_error(a).empty(), "lock taken", a.last_error());
         hal::ComediDaq b(locked);
@@ -428,7 +431,7 @@ void error_paths(const common::DaqConfig& good, const std::string& comedi_test_k
         std::printf("  locked: %s\n", m.c_str());
         check(contains(m, "cannot lock AI subdevice 0"), "a locked subdevice is named", m);
         auto open = good;
-        open.lock = false;
+        open.settings<hal::ComediSettings>().lock = false;
         open.read_retries = 2;
         open.max_consecutive_failures = 3;
         hal::ComediDaq d(open);
@@ -467,7 +470,7 @@ void error_paths(const common::DaqConfig& good, const std::string& comedi_test_k
         daq.activate(valves.safe());
         hal::InputFrame f;
         check(daq.read(f).ok(), "read before the device vanishes", daq.last_error());
-        comedi_t* admin = comedi_open(good.device.c_str());
+        comedi_t* admin = comedi_open(good.settings<hal::ComediSettings>().device.c_str());
         const int rc = admin ? ::ioctl(comedi_fileno(admin), COMEDI_DEVCONFIG, nullptr) : -1;
         const int detach_errno = errno;
         if (admin) comedi_close(admin);
@@ -507,6 +510,7 @@ int checks(const std::string& config_path, const std::string& comedi_test_ko) {
 
 int main(int argc, char** argv) {
     try {
+        leakd::hal::register_linked_drivers();
         const std::string mode = argc > 1 ? argv[1] : "";
         if (mode == "run" && argc == 5) return run(argv[2], argv[3], argv[4]);
         if (mode == "checks" && argc == 4) return checks(argv[2], argv[3]);

@@ -15,6 +15,8 @@
 #include <vector>
 
 #include "leakd/config/config.hpp"
+#include "leakd/hal/comedi_settings.hpp"
+#include "leakd/hal/driver_registry.hpp"
 #include "leakd/hal/valve_outputs.hpp"
 #include "leakd/plant/plant.hpp"
 #include "leakd/scenario/scenario.hpp"
@@ -49,8 +51,8 @@ int run(int argc, char** argv) {
         if (!idx) throw std::runtime_error("the plant has no valve " + o.valve);
         plant_valve.push_back(*idx);
     }
-    comedi_vm::LoopbackWires wires(cfg.daq.device, sensors, drives, cfg.daq.ai_span.min_v,
-                                   cfg.daq.ai_span.max_v);
+    comedi_vm::LoopbackWires wires(cfg.daq.settings<hal::ComediSettings>().device, sensors, drives,
+                                   cfg.daq.ai_span.min_v, cfg.daq.ai_span.max_v);
 
     const double dt = cfg.engine.sample_period_s;
     comedi_vm::ToLeakd truth;
@@ -105,6 +107,7 @@ int run(int argc, char** argv) {
 
 int main(int argc, char** argv) {
     try {
+        leakd::hal::register_linked_drivers();
         return run(argc, argv);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "comedi_vm_plant: %s\n", e.what());

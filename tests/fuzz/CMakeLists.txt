@@ -8,4 +8,6 @@ foreach(target config config_overrides scenario recording request request_stream
   target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   target_link_libraries(fuzz_${target} PRIVATE leakd_fuzz_entry leakd_warnings)
+  # Every driver's keys of `daq:` (fuzz_main.cpp registers them before the first input).
+  leakd_register_drivers(fuzz_${target} SETTINGS_ONLY DRIVERS ${LEAKD_DRIVERS})
 endforeach()

@@ -6,6 +6,12 @@
 #include <string_view>
 
 #include "entry_points.hpp"
+#include "leakd/hal/driver_registry.hpp"
+
+extern "C" int LLVMFuzzerInitialize(int* /*argc*/, char*** /*argv*/) {
+    leakd::hal::register_linked_drivers();
+    return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     // A documented rejection is caught inside; whatever escapes ends the run as a crash.

@@ -11,7 +11,7 @@ leakd_add_test(test_hil_recorded_temperatures SOURCES test_recorded_temperatures
 # leakd and leakctl themselves, as an operator uses them, on SimDaq with the simulated clock
 # (issue 6 §7). The binaries are run, not linked: the tests see what a user sees.
 leakd_add_test(test_hil_leakd SOURCES test_leakd_workflow.cpp leakd_process.cpp
-               LIBS nlohmann_json::nlohmann_json LABELS hil)
+               LIBS nlohmann_json::nlohmann_json LABELS hil GTEST_MAIN)
 
 # Fault injection end to end (issue 8 §2, docs/reliability.md §2): signal faults, DAQ errors,
 # clock jumps and overruns, recording faults, SIGKILL and restart, configuration errors.
@@ -30,6 +30,7 @@ endforeach()
 # socket; docs/reliability.md §3 quotes what the last test prints.
 # Alone (SERIAL): it asserts that no deadline is missed on the real clock.
 leakd_add_test(test_hil_socket_abuse SOURCES test_socket_abuse.cpp
-               LIBS nlohmann_json::nlohmann_json Threads::Threads LABELS hil SERIAL)
+               LIBS nlohmann_json::nlohmann_json Threads::Threads LABELS hil SERIAL
+               GTEST_MAIN)
 target_compile_definitions(test_hil_socket_abuse PRIVATE LEAKD_BIN="$<TARGET_FILE:leakd>")
 add_dependencies(test_hil_socket_abuse leakd)

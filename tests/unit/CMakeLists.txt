@@ -1,9 +1,18 @@
-# leakd_add_test(NAME SOURCES... LIBS ... [LABELS ...]): one GoogleTest binary, its cases
-# registered with CTest one by one.
+# leakd_add_test(NAME SOURCES... LIBS ... [LABELS ...] [GTEST_MAIN]): one GoogleTest binary, its
+# cases registered with CTest one by one. Its main (tests/support/test_main.cpp) registers every
+# driver's keys of `daq:`, so that it reads any configuration; GTEST_MAIN: GoogleTest's own main,
+# for the binaries that read none (core, plant, leakctl, the process-level HIL tests).
 function(leakd_add_test name)
-  cmake_parse_arguments(T "SERIAL" "SERIAL_TESTS" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "SERIAL;GTEST_MAIN" "SERIAL_TESTS" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main GTest::gmock leakd_warnings)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gmock leakd_warnings)
+  if(T_GTEST_MAIN)
+    target_link_libraries(${name} PRIVATE GTest::gtest_main)
+  else()
+    target_sources(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/test_main.cpp)
+    target_link_libraries(${name} PRIVATE GTest::gtest)
+    leakd_register_drivers(${name} SETTINGS_ONLY DRIVERS ${LEAKD_DRIVERS})
+  endif()
   target_compile_definitions(${name} PRIVATE LEAKD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # Helpers shared by several binaries (tests/support).
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

@@ -1,38 +1,27 @@
 // The `daq:` section: driver, board, channel map, 4–20 mA scaling, NAMUR NE 43 thresholds,
 // valve outputs and the failure policy (hal/ uses it; ALGORITHM.md §9 gives the hardware).
+// Each driver's own keys are read by the driver's registered reader (daq_drivers.hpp).
 
 #include "leakd/config/daq_config.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "leakd/config/config_sections.hpp"
+#include "leakd/config/daq_drivers.hpp"
 
 namespace leakd::common {
 namespace {
-
-/// Comedi's INSN_WAIT refuses waits of 100 µs or more (comedi_fops.c, parse_insn).
-constexpr double max_settle_s = 100e-6;
-constexpr std::int64_t max_count = 1'000'000'000'000;
 
 std::string fmt(double v) {
     std::ostringstream s;
     s.precision(6);
     s << v;
     return s.str();
-}
-
-/// A path in the file, taken relative to the configuration's own directory.
-std::string resolve(const std::string& config_file, const std::string& p) {
-    if (p.empty()) return p;
-    const std::filesystem::path path(p);
-    if (path.is_absolute()) return p;
-    return (std::filesystem::path(config_file).parent_path() / path).lexically_normal().string();
 }
 
 AnalogReference load_aref(YamlMap& m, AnalogReference fallback) {
@@ -181,40 +170,7 @@ DaqOutputConfig load_output(YamlMap m, const DaqConfig& daq, const std::vector<V
     return o;
 }
 
-void load_sim(YamlMap m, DaqSimConfig& s, const std::string& file) {
-    s.scenario = resolve(file, m.string("scenario", ""));
-    if (auto f = m.optional_map("faults")) {
-        s.error_every_n = f->integer("error_every_n", 0, 0, max_count);
-        s.error_burst = f->integer("error_burst", 1, 1, max_count);
-        if (s.error_every_n > 0 && s.error_burst >= s.error_every_n)
-            f->fail("error_burst", "must be less than error_every_n (" +
-                                       std::to_string(s.error_every_n) +
-                                       "), or no read would succeed");
-        s.errors_from_cycle = f->integer("errors_from_cycle", 0, 0, max_count);
-        s.lost_at_cycle = f->integer("lost_at_cycle", -1, -1, max_count);
-        s.lost_for_cycles = f->integer("lost_for_cycles", 0, 0, max_count);
-        s.slow_from_cycle = f->integer("slow_from_cycle", -1, -1, max_count);
-        s.slow_cycles = f->integer("slow_cycles", 0, 0, max_count);
-        // At most 10 s a read: longer would be the watchdog's business, not a slow cycle.
-        s.slow_read_s = f->number("slow_read_s", 0.0, Range::closed(0.0, 10.0));
-        f->finish();
-    }
-    m.finish();
-}
-
 }  // namespace
-
-const char* driver_name(DaqDriver d) {
-    switch (d) {
-        case DaqDriver::comedi:
-            return "comedi";
-        case DaqDriver::sim:
-            return "sim";
-        case DaqDriver::replay:
-            return "replay";
-    }
-    return "?";
-}
 
 const char* aref_name(AnalogReference a) {
     switch (a) {
@@ -245,12 +201,18 @@ DaqConfig load_daq_section(std::optional<YamlMap> section, const std::vector<Val
         return d;
     }
     YamlMap m = *section;
-    d.driver = m.choice<DaqDriver>(
-        "driver",
-        {{"comedi", DaqDriver::comedi}, {"sim", DaqDriver::sim}, {"replay", DaqDriver::replay}});
-    if (d.driver != DaqDriver::comedi) d.board = {8, 8, 16};
-    d.device = m.string("device", d.device);
-    if (d.device.empty()) m.fail("device", "must not be empty");
+    d.driver = m.string("driver");
+    const auto& drivers = daq_driver_readers();
+    const auto selected =
+        std::find_if(drivers.begin(), drivers.end(),
+                     [&](const DaqDriverReader& r) { return r.name == d.driver; });
+    if (selected == drivers.end()) {
+        std::string names;
+        for (const auto& r : drivers)
+            names += (names.empty() ? "" : ", ") + r.name;
+        m.fail("driver", "'" + d.driver + "' is not one of: " + names);
+    }
+    d.board = selected->default_board;
     if (auto b = m.optional_map("board")) {
         d.board.ai_channels =
             static_cast<int>(b->integer("ai_channels", d.board.ai_channels, 1, 65536));
@@ -261,12 +223,6 @@ DaqConfig load_daq_section(std::optional<YamlMap> section, const std::vector<Val
     }
     load_span(m.optional_map("ai"), d.ai_span, d.ai_aref);
     load_span(m.optional_map("ao"), d.ao_span, d.ao_aref);
-    d.settle_s = m.number("settle_s", 0.0, Range{0.0, max_settle_s, false, true});
-    if (d.settle_s >= sample_period_s)
-        m.fail("settle_s", "must be shorter than the sample period " + fmt(sample_period_s) + " s");
-    d.lock = m.boolean("lock", true);
-    d.calibration_file = resolve(config_file, m.string("calibration_file", ""));
-    d.require_calibration = m.boolean("require_calibration", false);
 
     // NAMUR first: the inputs' span check uses its thresholds.
     if (auto n = m.optional_map("namur")) load_namur(*n, d.namur);
@@ -358,11 +314,10 @@ DaqConfig load_daq_section(std::optional<YamlMap> section, const std::vector<Val
             f->integer("max_consecutive", d.max_consecutive_failures, 1, 1'000'000));
         f->finish();
     }
-    if (auto s = m.optional_map("sim")) load_sim(*s, d.sim, config_file);
-    if (auto r = m.optional_map("replay")) {
-        d.replay.input = resolve(config_file, r->string("input", ""));
-        r->finish();
-    }
+    // Every registered driver's own keys, in registration order.
+    const DaqReadContext context{sample_period_s, config_file};
+    for (const auto& r : drivers)
+        r.read(m, d, context);
     m.finish();
     return d;
 }

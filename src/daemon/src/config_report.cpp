@@ -6,6 +6,7 @@
 
 #include "leakd/core/engine_config.hpp"
 #include "leakd/daemon/daemon.hpp"
+#include "leakd/hal/driver_registry.hpp"
 #include "leakd/hal/valve_outputs.hpp"
 
 namespace leakd::daemon {
@@ -48,9 +49,7 @@ std::string describe_config(const common::Config& c) {
                 c.engine.startup_s);
 
     const auto& d = c.daq;
-    out += line("\nchannel map (driver %s%s%s)", common::driver_name(d.driver),
-                d.driver == common::DaqDriver::comedi ? ", device " : "",
-                d.driver == common::DaqDriver::comedi ? d.device.c_str() : "");
+    out += line("\nchannel map (driver %s%s)", d.driver.c_str(), hal::describe_driver(c).c_str());
     out += line("  %-6s %-4s %-12s %-14s %-14s", "input", "AI", "I->V", "at 4 mA", "at 20 mA");
     for (std::size_t i = 0; i < core::channel_count; ++i) {
         const auto ch = static_cast<core::Channel>(i);

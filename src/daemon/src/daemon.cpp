@@ -15,6 +15,7 @@
 #include "leakd/daemon/rt_thread.hpp"
 #include "leakd/daemon/supervisor.hpp"
 #include "leakd/daemon/systemd_notifier.hpp"
+#include "leakd/hal/driver_registry.hpp"
 
 namespace leakd::daemon {
 
@@ -60,12 +61,19 @@ int Daemon::run() {
     const Overrides overrides{options_.socket_path, options_.record_dir, options_.set};
     apply_overrides(config, overrides);
     if (options_.no_record) config.recording.enabled = false;
-    if (options_.scenario) config.daq.sim.scenario = *options_.scenario;
+    if (options_.scenario) {
+        const hal::Driver* sim = hal::find_driver("sim");
+        if (!sim || !sim->set_input) {
+            std::fprintf(stderr, "leakd: --scenario: the sim driver is not linked into leakd\n");
+            return 2;
+        }
+        sim->set_input(config, *options_.scenario);
+    }
 
     auto tap = std::make_shared<LogTap>();
     Logging logging(config.daemon, tap);
     spdlog::info("leakd {} starting: config {}, driver {}, period {} s{}", LEAKD_VERSION,
-                 config.path, common::driver_name(config.daq.driver), config.engine.sample_period_s,
+                 config.path, config.daq.driver, config.engine.sample_period_s,
                  options_.simulated_clock ? ", simulated clock"
                  : options_.time_scale != 1.0
                      ? ", time scale x" + std::to_string(options_.time_scale)

@@ -1,8 +1,10 @@
-// leakd: the real-time leak detection daemon (ARCHITECTURE.md, CONTRACTS.md §4).
+// leakd: the real-time leak detection daemon (ARCHITECTURE.md, CONTRACTS.md §4), on the drivers
+// it is linked with (leakd_register_drivers in src/daemon/CMakeLists.txt).
 
 #include "leakd/daemon/daemon.hpp"
-#include "leakd/daemon/daq_factory.hpp"
+#include "leakd/hal/driver_registry.hpp"
 
 int main(int argc, char** argv) {
-    return leakd::daemon::leakd_main(argc, argv, leakd::daemon::make_daq);
+    leakd::hal::register_linked_drivers();
+    return leakd::daemon::leakd_main(argc, argv, leakd::hal::make_daq);
 }

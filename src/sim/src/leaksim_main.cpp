@@ -10,6 +10,8 @@
 #include <functional>
 #include <iostream>
 #include <limits>
+#include <memory>
+#include <stdexcept>
 #include <string>
 #include <unistd.h>
 
@@ -17,7 +19,9 @@
 
 #include "leakd/config/config.hpp"
 #include "leakd/config/config_error.hpp"
+#include "leakd/config/daq_drivers.hpp"
 #include "leakd/hal/daq.hpp"
+#include "leakd/hal/driver_registry.hpp"
 #include "leakd/plant/plant.hpp"
 #include "leakd/scenario/scenario.hpp"
 #include "leakd/sim/impose.hpp"
@@ -78,13 +82,33 @@ int cmd_run(const std::string& config_path, const std::string& scenario_path,
     return 0;
 }
 
-int cmd_replay(const std::string& config_path, const std::string& input, const std::string& record,
-               const std::string& events) {
-    const common::Config config = common::load_config(config_path, g_overrides);
+/// The registered drivers' names, "comedi, sim, replay".
+std::string driver_names() {
+    std::string names;
+    for (const auto& r : common::daq_driver_readers())
+        names += (names.empty() ? "" : ", ") + r.name;
+    return names;
+}
+
+/// `leaksim replay`: the detector on a registered driver, the recording of --input (replay) by
+/// default; --cycles bounds a driver that never runs out (comedi, sim).
+int cmd_replay(const std::string& config_path, const std::string& driver, const std::string& input,
+               long cycles, const std::string& record, const std::string& events) {
+    common::Config config = common::load_config(config_path, g_overrides);
+    config.daq.driver = driver;
+    const hal::Driver* d = hal::find_driver(driver);
+    if (!d) throw std::runtime_error("--driver: no driver '" + driver + "' in leaksim");
+    if (!input.empty()) {
+        if (!d->set_input)
+            throw std::runtime_error("--input: the " + driver + " driver plays no file");
+        d->set_input(config, input);
+    }
+    const std::unique_ptr<hal::Daq> daq = hal::make_daq(config);
     sim::RunOptions o;
     o.record_path = record;
     o.events_path = events;
-    const sim::RunSummary s = sim::run_replay(config, input, o);
+    o.max_cycles = cycles;
+    const sim::RunSummary s = sim::run_replay(config, *daq, o);
     print_last_line(sim::to_json(s));
     return 0;
 }
@@ -248,6 +272,8 @@ static int leaksim_main(int argc, char** argv) {
     CLI::App app{"leaksim: the leakd detector offline, on the simulated plant or a recording"};
     app.require_subcommand(1);
     std::string config, scenario, input, record, events, positions, leaks, markdown;
+    std::string driver = "replay";
+    long cycles = 0;
     std::uint64_t seed = 0;
     int seeds = 1, jobs = 1;
     double sigmas = 6.0, margin = 2.0, sample_s = 0.0;
@@ -271,7 +297,12 @@ static int leaksim_main(int argc, char** argv) {
         ->check(CLI::ExistingFile);
     replay->add_option("--set", g_overrides,
                        "override a configuration value: dotted.key=value (repeatable)");
-    replay->add_option("--input", input, "recording CSV")->required()->check(CLI::ExistingFile);
+    replay->add_option("--input", input, "recording CSV (the replay driver; sim: the scenario)")
+        ->check(CLI::ExistingFile);
+    replay->add_option("--driver", driver, "the driver to run on: " + driver_names())
+        ->capture_default_str();
+    replay->add_option("--cycles", cycles, "stop after this many cycles (0: when the input ends)")
+        ->check(CLI::NonNegativeNumber);
     replay->add_option("--record", record, "write every cycle to this CSV");
     replay->add_option("--events", events, "write the events to this NDJSON file");
 
@@ -385,7 +416,7 @@ static int leaksim_main(int argc, char** argv) {
         if (*run)
             return cmd_run(config, scenario, *seed_opt ? std::optional(seed) : std::nullopt, record,
                            events);
-        if (*replay) return cmd_replay(config, input, record, events);
+        if (*replay) return cmd_replay(config, driver, input, cycles, record, events);
         auto impose_options = [&](CLI::Option* from, CLI::Option* to, CLI::Option* head) {
             sim::ImposeOptions io;
             io.recording = recording;
@@ -428,6 +459,7 @@ int main(int argc, char** argv) {
     // Every error is reported inside; this only keeps an unexpected one from ending the
     // process without a message.
     try {
+        leakd::hal::register_linked_drivers();
         return leaksim_main(argc, argv);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "leaksim: %s\n", e.what());

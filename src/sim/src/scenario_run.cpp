@@ -113,6 +113,7 @@ RunSummary run_replay(const common::Config& config, hal::Daq& daq, const RunOpti
     const std::vector<double> percent(config.daq.outputs.size(), std::nan(""));
     const long progress_every = std::max(1L, std::lround(60.0 / config.engine.sample_period_s));
     for (;;) {
+        if (options.max_cycles > 0 && loop.cycles() >= options.max_cycles) break;
         const OfflineLoop::Result r = loop.cycle();
         if (r == OfflineLoop::Result::exhausted) break;
         if (r == OfflineLoop::Result::bad_input) throw std::runtime_error(daq.last_error());

@@ -12,10 +12,10 @@ leakd_add_test(test_core
     test_steadiness.cpp
     test_drifting_level_filter.cpp
     test_resolution_estimator.cpp
-  LIBS leakd_core)
+  LIBS leakd_core GTEST_MAIN)
 
 # Its own binary: it replaces the global operator new to count allocations.
-leakd_add_test(test_core_allocation SOURCES test_allocation.cpp LIBS leakd_core)
+leakd_add_test(test_core_allocation SOURCES test_allocation.cpp LIBS leakd_core GTEST_MAIN)
 # g++ 12 cannot see that the replaced operator new pairs with the replaced operator delete.
 target_compile_options(test_core_allocation PRIVATE -Wno-mismatched-new-delete)
 # The counting operator new (tests/support/counting_new.hpp).

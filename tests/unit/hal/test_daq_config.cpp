@@ -6,6 +6,8 @@
 
 #include "config_error_of.hpp"
 #include "hal_test_support.hpp"
+#include "leakd/hal/comedi_settings.hpp"
+#include "leakd/hal/sim_settings.hpp"
 
 namespace {
 
@@ -13,8 +15,9 @@ using leakd::test::error_of;
 using leakd::test::line_of;
 
 using leakd::common::ConfigError;
-using leakd::common::DaqDriver;
 using leakd::common::parse_config;
+using leakd::hal::ComediSettings;
+using leakd::hal::SimSettings;
 using leakd::test::prototype_with_daq;
 using testing::HasSubstr;
 
@@ -32,14 +35,14 @@ const std::string outputs_ok =
 TEST(DaqConfig, ThePrototypeIsThePci6014OnComedi) {
     const auto c = leakd::test::prototype_config();
     const auto& d = c.daq;
-    EXPECT_EQ(d.driver, DaqDriver::comedi);
-    EXPECT_EQ(d.device, "/dev/comedi0");
+    EXPECT_EQ(d.driver, "comedi");
+    EXPECT_EQ(d.settings<ComediSettings>().device, "/dev/comedi0");
     EXPECT_EQ(d.board.ai_channels, 16);
     EXPECT_EQ(d.board.ao_channels, 2);
     EXPECT_DOUBLE_EQ(d.ai_span.min_v, -10.0);
     EXPECT_DOUBLE_EQ(d.ai_span.max_v, 10.0);
-    EXPECT_TRUE(d.lock);
-    EXPECT_TRUE(d.require_calibration);
+    EXPECT_TRUE(d.settings<ComediSettings>().lock);
+    EXPECT_TRUE(d.settings<ComediSettings>().require_calibration);
     EXPECT_EQ(d.inputs[2].channel, 2);
     EXPECT_DOUBLE_EQ(d.inputs[0].volts_per_ma, 0.25);
     EXPECT_DOUBLE_EQ(d.inputs[0].at_20ma, 0.006);
@@ -57,7 +60,7 @@ TEST(DaqConfig, ThePrototypeIsThePci6014OnComedi) {
 TEST(DaqConfig, SimAloneGetsTheDefaults) {
     const auto c = parse_config(prototype_with_daq("daq: {driver: sim}\n"), "sim.yaml");
     const auto& d = c.daq;
-    EXPECT_EQ(d.driver, DaqDriver::sim);
+    EXPECT_EQ(d.driver, "sim");
     EXPECT_EQ(d.board.ao_channels, 8);
     EXPECT_EQ(d.inputs[0].channel, 0);
     EXPECT_EQ(d.inputs[3].channel, 3);
@@ -71,7 +74,7 @@ TEST(DaqConfig, SimAloneGetsTheDefaults) {
 TEST(DaqConfig, NoSectionMeansTheSimulatedBoard) {
     std::string text = prototype_with_daq("");
     const auto c = parse_config(text, "none.yaml");
-    EXPECT_EQ(c.daq.driver, DaqDriver::sim);
+    EXPECT_EQ(c.daq.driver, "sim");
     EXPECT_EQ(c.daq.outputs.size(), 3u);
 }
 
@@ -81,11 +84,11 @@ TEST(DaqConfig, SimScenarioAndFaultsAreReadAndPathsResolvedAgainstTheConfig) {
                            "    faults: {error_every_n: 50, error_burst: 3, lost_at_cycle: 100,"
                            " lost_for_cycles: 20}\n"),
         "/etc/leakd/leakd.yaml");
-    EXPECT_EQ(c.daq.sim.scenario, "/etc/leakd/scenarios/x.yaml");
-    EXPECT_EQ(c.daq.sim.error_every_n, 50);
-    EXPECT_EQ(c.daq.sim.error_burst, 3);
-    EXPECT_EQ(c.daq.sim.lost_at_cycle, 100);
-    EXPECT_EQ(c.daq.sim.lost_for_cycles, 20);
+    EXPECT_EQ(c.daq.settings<SimSettings>().scenario, "/etc/leakd/scenarios/x.yaml");
+    EXPECT_EQ(c.daq.settings<SimSettings>().error_every_n, 50);
+    EXPECT_EQ(c.daq.settings<SimSettings>().error_burst, 3);
+    EXPECT_EQ(c.daq.settings<SimSettings>().lost_at_cycle, 100);
+    EXPECT_EQ(c.daq.settings<SimSettings>().lost_for_cycles, 20);
 }
 
 TEST(DaqConfig, AChannelUsedTwiceIsNamed) {

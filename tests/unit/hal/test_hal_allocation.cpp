@@ -16,6 +16,7 @@
 #include "leakd/hal/input_conversion.hpp"
 #include "leakd/hal/replay_daq.hpp"
 #include "leakd/hal/sim_daq.hpp"
+#include "leakd/hal/sim_settings.hpp"
 #include "leakd/hal/valve_outputs.hpp"
 #include "leakd/scenario/scenario.hpp"
 
@@ -71,10 +72,10 @@ TEST(HalAllocation, ReplayAndConversionCyclesAllocateNothing) {
 TEST(HalAllocation, SimDaqCyclesAllocateNothingWithFaultsInjected) {
     auto cfg = leakd::common::parse_config(leakd::test::prototype_with_daq("daq: {driver: sim}\n"),
                                            "sim.yaml");
-    cfg.daq.sim.error_every_n = 50;
-    cfg.daq.sim.error_burst = 2;
-    cfg.daq.sim.lost_at_cycle = 300;
-    cfg.daq.sim.lost_for_cycles = 20;
+    cfg.daq.settings<leakd::hal::SimSettings>().error_every_n = 50;
+    cfg.daq.settings<leakd::hal::SimSettings>().error_burst = 2;
+    cfg.daq.settings<leakd::hal::SimSettings>().lost_at_cycle = 300;
+    cfg.daq.settings<leakd::hal::SimSettings>().lost_for_cycles = 20;
     leakd::plant::Scenario scenario;
     scenario.duration_s = 120.0;
     scenario.pump = {{0.0, 0.8}, {30.0, 0.9}};

@@ -11,6 +11,7 @@
 #include "leakd/core/engine.hpp"
 #include "leakd/hal/input_conversion.hpp"
 #include "leakd/hal/sim_daq.hpp"
+#include "leakd/hal/sim_settings.hpp"
 #include "leakd/hal/valve_outputs.hpp"
 #include "leakd/scenario/scenario.hpp"
 
@@ -105,9 +106,9 @@ TEST(SimDaq, TheAnalogOutputOpensThePlantsValveOverItsStroke) {
 
 TEST(SimDaq, ReadErrorsEveryNthCycleInBursts) {
     auto c = sim_config();
-    c.daq.sim.error_every_n = 10;
-    c.daq.sim.error_burst = 3;
-    c.daq.sim.errors_from_cycle = 20;
+    c.daq.settings<leakd::hal::SimSettings>().error_every_n = 10;
+    c.daq.settings<leakd::hal::SimSettings>().error_burst = 3;
+    c.daq.settings<leakd::hal::SimSettings>().errors_from_cycle = 20;
     auto daq = make(c);
     daq.configure();
     InputFrame in;
@@ -129,8 +130,8 @@ TEST(SimDaq, ReadErrorsEveryNthCycleInBursts) {
 
 TEST(SimDaq, TheDeviceGoneForAWhile) {
     auto c = sim_config();
-    c.daq.sim.lost_at_cycle = 5;
-    c.daq.sim.lost_for_cycles = 4;
+    c.daq.settings<leakd::hal::SimSettings>().lost_at_cycle = 5;
+    c.daq.settings<leakd::hal::SimSettings>().lost_for_cycles = 4;
     auto daq = make(c);
     daq.configure();
     InputFrame in;
@@ -154,8 +155,8 @@ TEST(SimDaq, InjectedFaultsLeadTheEngineToFaultAndBack) {
     auto c = sim_config();
     // Cycles 990–999 (116.8–117.9 s): ten failed reads, more than detector.max_gap_samples (8)
     // bridges.
-    c.daq.sim.error_every_n = 1000;
-    c.daq.sim.error_burst = 10;
+    c.daq.settings<leakd::hal::SimSettings>().error_every_n = 1000;
+    c.daq.settings<leakd::hal::SimSettings>().error_burst = 10;
     auto daq = make(c);
     daq.configure();
     const leakd::hal::InputConversion conv(c.daq);

@@ -17,6 +17,7 @@
 #include <comedilib.h>
 
 #include "leakd/config/daq_config.hpp"
+#include "leakd/hal/comedi_settings.hpp"
 #include "leakd/hal/daq.hpp"
 #include "leakd/hal/error_text.hpp"
 
@@ -60,6 +61,7 @@ class ComediDaq final : public Daq {
     [[nodiscard]] static bool is_lost(int err) noexcept;
 
     common::DaqConfig config_;
+    ComediSettings settings_;  ///< daq's comedi keys (device, settling, lock, calibration)
     comedi_t* dev_ = nullptr;
     int ai_subdev_ = -1;
     int ao_subdev_ = -1;

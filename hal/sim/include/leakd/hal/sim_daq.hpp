@@ -23,6 +23,7 @@
 #include "leakd/hal/daq.hpp"
 #include "leakd/hal/error_text.hpp"
 #include "leakd/hal/linear_converter.hpp"
+#include "leakd/hal/sim_settings.hpp"
 #include "leakd/plant/plant.hpp"
 
 namespace leakd::hal {
@@ -67,6 +68,7 @@ class SimDaq final : public Daq {
     [[nodiscard]] bool slow_at(std::uint64_t cycle) const noexcept;
 
     common::DaqConfig daq_;
+    SimSettings sim_;  ///< daq.sim: the faults to inject
     plant::PlantConfig plant_config_;
     plant::Scenario scenario_;
     double dt_;

@@ -2,13 +2,18 @@
 // The `daq:` section: which driver, which board, which AI channel carries which 4–20 mA signal
 // and how it is scaled, which AO channel drives which valve, NAMUR NE 43 thresholds and the
 // failure policy. Loaded by src/config/src/daq_config.cpp; used by hal/ (ALGORITHM.md §9:
-// NI PCI-6014, sensors through I→V converters, valves through V→I converters).
+// NI PCI-6014, sensors through I→V converters, valves through V→I converters). The keys of
+// one driver (comedi's device, sim's scenario, ...) are its own: hal/<driver>/ reads them into
+// DaqConfig::driver_settings (daq_drivers.hpp).
 //
 // Every key is optional: `daq: {driver: sim}` (or no section at all) gives the defaults below,
 // which describe the prototype (sensor ranges of ALGORITHM.md §9, 250 Ω shunts, ±10 V spans).
 
+#include <any>
 #include <array>
 #include <cstdint>
+#include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,14 +22,12 @@
 
 namespace leakd::common {
 
-enum class DaqDriver : std::uint8_t { comedi, sim, replay };
-
 /// Analog reference of a channel (Comedi's AREF_GROUND, AREF_COMMON, AREF_DIFF, AREF_OTHER).
 enum class AnalogReference : std::uint8_t { ground, common, diff, other };
 
 /// The board's size, checked against the channel map at load time and against the device
-/// itself when the driver opens it. Defaults: the PCI-6014 for `comedi`; 8 AI / 8 AO (the
-/// size of the kernel's comedi_test board) for `sim` and `replay`.
+/// itself when the driver opens it. Defaults: the driver's (the PCI-6014 for `comedi`; 8 AI /
+/// 8 AO, the size of the kernel's comedi_test board, for `sim` and `replay`).
 struct BoardConfig {
     int ai_channels = 16;  ///< PCI-6014: 16 single-ended AI
     int ao_channels = 2;   ///< PCI-6014: 2 AO
@@ -70,47 +73,13 @@ struct DaqOutputConfig {
     double safe_open_percent = 0.0;  ///< written on activate, on fault and on shutdown
 };
 
-/// SimDaq: the simulated plant behind the board, and faults injected into the transfers.
-struct DaqSimConfig {
-    std::string scenario;  ///< scenario YAML (CONTRACTS.md §3), resolved relative to the config
-    // Read errors (IoStatus::failed) injected from cycle `errors_from_cycle` on: every
-    // `error_every_n`-th read fails for `error_burst` consecutive reads (0 = no errors).
-    std::int64_t error_every_n = 0;
-    std::int64_t error_burst = 1;
-    std::int64_t errors_from_cycle = 0;
-    // The device vanishes (IoStatus::device_lost, reopen() refused) at cycle `lost_at_cycle`
-    // for `lost_for_cycles` cycles (-1 = never).
-    std::int64_t lost_at_cycle = -1;
-    std::int64_t lost_for_cycles = 0;
-    // An overrun storm: the reads `slow_from_cycle` … + `slow_cycles` − 1 each sleep
-    // `slow_read_s` (wall-clock seconds) before they return, so that the loop overruns its
-    // period on purpose (-1 = never).
-    std::int64_t slow_from_cycle = -1;
-    std::int64_t slow_cycles = 0;
-    double slow_read_s = 0.0;
-};
-
-/// ReplayDaq: a recording (CONTRACTS.md §1) played back.
-struct DaqReplayConfig {
-    std::string input;  ///< CSV, resolved relative to the config; leaksim's --input overrides it
-};
-
 struct DaqConfig {
-    DaqDriver driver = DaqDriver::sim;
-    std::string device = "/dev/comedi0";
+    std::string driver = "sim";  ///< a registered driver's name (hal/<driver>/)
     BoardConfig board;
     VoltageSpan ai_span;  ///< the AI range asked of comedi_find_range
     VoltageSpan ao_span;  ///< the AO range asked of comedi_find_range
     AnalogReference ai_aref = AnalogReference::ground;
     AnalogReference ao_aref = AnalogReference::ground;
-    double settle_s = 0.0;  ///< wait between selecting a channel and converting (0 = none)
-    bool lock = true;       ///< comedi_lock the subdevices used
-    /// Comedi calibration file (comedi_calibrate / comedi_soft_calibrate); empty: comedilib's
-    /// default path for the device. Soft-calibrated subdevices always need it; for
-    /// hardware-calibrated ones it is applied when present, and required when
-    /// `require_calibration` is set (docs/operations.md, "Calibrating the DAQ board").
-    std::string calibration_file;
-    bool require_calibration = false;
 
     /// Per signal, in leakd::core::Channel order (q_in, q_out, h_in, h_out). Defaults: AI 0–3,
     /// 250 Ω, flow 0–6 L/s and head 0–7 m over 4–20 mA (ALGORITHM.md §9).
@@ -135,8 +104,25 @@ struct DaqConfig {
     /// device is treated as lost (reopened between cycles).
     int max_consecutive_failures = 10;
 
-    DaqSimConfig sim;
-    DaqReplayConfig replay;
+    /// Each registered driver's own settings (its keys of `daq:`) by driver name, as the
+    /// driver's settings struct; read through settings<T>().
+    std::map<std::string, std::any, std::less<>> driver_settings;
+
+    /// The settings of the driver `Settings::driver` (e.g. hal::SimSettings): as read, or its
+    /// defaults when it was not registered when the file was read.
+    template <class Settings>
+    [[nodiscard]] const Settings& settings() const {
+        static const Settings defaults{};
+        const auto it = driver_settings.find(Settings::driver);
+        return it == driver_settings.end() ? defaults : std::any_cast<const Settings&>(it->second);
+    }
+    /// The same, to change (tests, command-line options); created with its defaults if absent.
+    template <class Settings>
+    Settings& settings() {
+        std::any& a = driver_settings[Settings::driver];
+        if (!a.has_value()) a = Settings{};
+        return std::any_cast<Settings&>(a);
+    }
 
     [[nodiscard]] const DaqInputConfig& input(core::Channel c) const {
         return inputs[static_cast<std::size_t>(c)];
@@ -156,8 +142,7 @@ struct DaqConfig {
 /// The keys of DaqConfig::temperature_inputs under `daq.inputs`, in its order.
 inline constexpr std::array<const char*, 2> temperature_input_names = {"t_in", "t_out"};
 
-/// "comedi", "sim", "replay" and the reverse names of the references.
-[[nodiscard]] const char* driver_name(DaqDriver d);
+/// "ground", "common", "diff", "other".
 [[nodiscard]] const char* aref_name(AnalogReference a);
 
 }  // namespace leakd::common

@@ -22,6 +22,9 @@ struct RunOptions {
     std::function<void(const core::Estimate&)> on_estimate;
     /// A replay: the samples it will have, for `progress` (0: unknown, no progress).
     long expected_samples = 0;
+    /// A replay: stop after this many cycles (0: when the Daq is exhausted), for a driver that
+    /// never runs out (leaksim replay --driver comedi or sim).
+    long max_cycles = 0;
 };
 
 /// Runs the detector against the plant for the scenario's duration, applying its valve
