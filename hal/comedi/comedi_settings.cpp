@@ -31,7 +31,7 @@ void read(common::YamlMap& m, common::DaqConfig& daq, const common::DaqReadConte
 }  // namespace
 
 common::DaqDriverReader comedi_settings_reader() {
-    return {ComediSettings::driver, common::BoardConfig{}, read};
+    return {ComediSettings::driver, common::BoardConfig{}, read, {}};
 }
 
 }  // namespace leakd::hal

@@ -17,7 +17,7 @@ void read(common::YamlMap& m, common::DaqConfig& daq, const common::DaqReadConte
 }  // namespace
 
 common::DaqDriverReader replay_settings_reader() {
-    return {ReplaySettings::driver, common::BoardConfig{8, 8, 16}, read};
+    return {ReplaySettings::driver, common::BoardConfig{8, 8, 16}, read, {}};
 }
 
 }  // namespace leakd::hal

@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "leakd/plant/plant.hpp"
+
 namespace leakd::hal {
 namespace {
 
@@ -36,10 +38,19 @@ void read(common::YamlMap& m, common::DaqConfig& daq, const common::DaqReadConte
     daq.driver_settings[SimSettings::driver] = s;
 }
 
+std::optional<common::PlantCheckFailure> check_plant(const plant::PlantConfig& p) {
+    try {
+        plant::validate(p);
+    } catch (const plant::PlantError& e) {
+        return common::PlantCheckFailure{e.key(), e.message()};
+    }
+    return std::nullopt;
+}
+
 }  // namespace
 
 common::DaqDriverReader sim_settings_reader() {
-    return {SimSettings::driver, common::BoardConfig{8, 8, 16}, read};
+    return {SimSettings::driver, common::BoardConfig{8, 8, 16}, read, check_plant};
 }
 
 }  // namespace leakd::hal

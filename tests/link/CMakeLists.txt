@@ -1,5 +1,6 @@
 # What each program may link (issue 14): leakctl speaks JSON only, so neither Eigen nor
-# yaml-cpp nor the simulated plant.
+# yaml-cpp nor the simulated plant; the daemon's library links no driver and no simulated
+# plant (leakd gets them from the drivers it registers, src/daemon/CMakeLists.txt).
 # The closure is taken at configure time, when every target is defined, and checked with the
 # binary's symbols by check_link.cmake. LinkCheck.CatchesLeaksim proves the check can fail.
 include(${CMAKE_CURRENT_SOURCE_DIR}/link_closure.cmake)
@@ -23,10 +24,17 @@ function(leakd_link_check name target)
 endfunction()
 
 set(not_in_leakctl Eigen3::Eigen yaml-cpp leakd_core leakd_plant leakd_config)
-set(not_in_leakctl_symbols "Eigen::|YAML::|leakd::plant::|leakd::core::Engine")
+set(not_in_leakctl_symbols "Eigen::|YAML::|leakd::plant::|leakd::core::Engine::")
 leakd_link_check(LinkCheck.Leakctl leakctl BINARY $<TARGET_FILE:leakctl>
                  FORBIDDEN ${not_in_leakctl} SYMBOLS "${not_in_leakctl_symbols}")
 # The same check on leaksim, which links all of them: it must fail.
 leakd_link_check(LinkCheck.CatchesLeaksim leaksim BINARY $<TARGET_FILE:leaksim>
                  FORBIDDEN ${not_in_leakctl} SYMBOLS "${not_in_leakctl_symbols}"
-                 EXPECT_FAILURE "leaksim links [^\n]*yaml-cpp")
+                 EXPECT_FAILURE "forbidden: [^\n]*yaml-cpp")
+
+# leakd without its drivers: the plant and libcomedi come only with the sim and comedi drivers.
+leakd_link_check(LinkCheck.LeakdDaemonLinksNoDriver leakd_daemon
+                 BINARY $<TARGET_FILE:leakd_daemon>
+                 FORBIDDEN leakd_plant leakd_scenario leakd_hal_comedi leakd_hal_sim leakd_hal_replay
+                           PkgConfig::COMEDI
+                 SYMBOLS "leakd::plant::Plant::|leakd::hal::(Comedi|Sim|Replay)Daq::|comedi_open")

@@ -2,6 +2,7 @@
 # Fails when the program's link closure (written at configure time by tests/link) names one of
 # FORBIDDEN, or when its binary defines a symbol matching SYMBOLS (nm -C): the first catches a
 # library linked by mistake, the second code of it that was actually pulled in.
+cmake_policy(SET CMP0057 NEW)
 file(STRINGS "${CLOSURE}" closure)
 set(found)
 foreach(lib IN LISTS FORBIDDEN)
@@ -10,6 +11,8 @@ foreach(lib IN LISTS FORBIDDEN)
   endif()
 endforeach()
 if(found)
+  # On one line (FATAL_ERROR wraps its text), for the test that expects this failure.
+  message(STATUS "forbidden: ${found}")
   message(FATAL_ERROR "${BINARY} links ${found} (its link closure: ${closure})")
 endif()
 execute_process(COMMAND ${NM} -C --defined-only "${BINARY}" OUTPUT_VARIABLE symbols

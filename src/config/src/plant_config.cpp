@@ -4,12 +4,14 @@
 // `valves:` and the DAQ encoding of `daq:`. A scenario's `plant:` uses the same reader on top
 // of the configured plant.
 
+#include "leakd/plant/plant_config.hpp"
+
 #include <optional>
 #include <sstream>
 #include <string>
 
 #include "leakd/config/config_sections.hpp"
-#include "leakd/plant/plant.hpp"
+#include "leakd/config/daq_drivers.hpp"
 #include "leakd/plant/water.hpp"
 
 namespace leakd::common {
@@ -265,21 +267,25 @@ std::optional<plant::PlantConfig> load_plant_section(std::optional<YamlMap> sect
     if (!section) return std::nullopt;
     plant::PlantConfig p = base_plant_config(config);
     read_plant_overrides(*section, p);
-    try {
-        plant::validate(p);
-    } catch (const plant::PlantError& e) {
+    // The plant's own model checks it (the grid, the friction table, ...): the sim driver's, when
+    // the program has it (daq_drivers.hpp).
+    for (const auto& reader : daq_driver_readers()) {
+        if (!reader.check_plant) continue;
+        const auto failure = reader.check_plant(p);
+        if (!failure) continue;
         // Locate "plant.a.b" in the section, as deep as the file has it.
         const std::string prefix = "plant.";
-        if (e.key().rfind(prefix, 0) != 0) section->fail_here(e.key() + ": " + e.message());
+        if (failure->key.rfind(prefix, 0) != 0)
+            section->fail_here(failure->key + ": " + failure->message);
         YamlMap m = *section;
-        std::string rest = e.key().substr(prefix.size());
+        std::string rest = failure->key.substr(prefix.size());
         for (std::size_t dot = rest.find('.'); dot != std::string::npos; dot = rest.find('.')) {
             const std::string head = rest.substr(0, dot);
             if (!m.node()[head].IsMap()) break;
             m = m.map(head);
             rest = rest.substr(dot + 1);
         }
-        throw ConfigError(m.location_of(rest), e.key(), e.message());
+        throw ConfigError(m.location_of(rest), failure->key, failure->message);
     }
     return p;
 }

@@ -30,7 +30,8 @@ struct SimSettings {
     double slow_read_s = 0.0;
 };
 
-/// The reader of `daq.sim`, with the comedi_test board's size (8 AI, 8 AO) as the default.
+/// The reader of `daq.sim`, with the comedi_test board's size (8 AI, 8 AO) as the default, and
+/// the plant's model as the check of the `plant:` section.
 [[nodiscard]] common::DaqDriverReader sim_settings_reader();
 
 }  // namespace leakd::hal

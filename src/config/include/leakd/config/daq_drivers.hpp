@@ -5,11 +5,13 @@
 // NAMUR, outputs, failures) are read here; the rest belongs to the drivers.
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "leakd/config/daq_config.hpp"
 #include "leakd/config/yaml_reader.hpp"
+#include "leakd/plant/plant_config.hpp"
 
 namespace leakd::common {
 
@@ -17,6 +19,12 @@ namespace leakd::common {
 struct DaqReadContext {
     double sample_period_s = 0.0;
     std::string config_file;
+};
+
+/// A `plant:` section the plant's model refuses: the dotted key ("plant.upstream.head_m") and why.
+struct PlantCheckFailure {
+    std::string key;
+    std::string message;
 };
 
 struct DaqDriverReader {
@@ -27,6 +35,10 @@ struct DaqDriverReader {
     /// Every registered reader runs, whichever driver is selected, so that a file may carry
     /// the settings of several (leaksim runs a board's file on another driver).
     std::function<void(YamlMap& daq, DaqConfig& out, const DaqReadContext& context)> read;
+    /// A driver that simulates the plant checks the `plant:` section with the plant's model
+    /// (plant::validate): the first failure, nullopt when sound. Empty for the others; a program
+    /// without such a driver reads the section but does not link the model to check it.
+    std::function<std::optional<PlantCheckFailure>(const plant::PlantConfig&)> check_plant;
 };
 
 /// Makes a driver's keys known to the loader; one of the same name is replaced. The order of
