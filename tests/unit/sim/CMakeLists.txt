@@ -14,3 +14,11 @@ add_test(NAME LeaksimImpose.LeakAfterTheCropMessage
          COMMAND leaksim impose ${impose_args} --to 400)
 set_tests_properties(LeaksimImpose.LeakAfterTheCropMessage PROPERTIES LABELS unit
                      PASS_REGULAR_EXPRESSION "leak-at-450s.yaml:[0-9]+:[0-9]+: leaks\\[0\\]\\.t_s: the leak starts at 450 s")
+
+# leaksim replay on another driver than the recording's (the registry, hal/driver_registry.hpp):
+# the simulated plant for 50 cycles.
+add_test(NAME LeaksimReplay.OnTheSimDriver
+         COMMAND leaksim replay --config ${PROJECT_SOURCE_DIR}/config/prototype-sim.yaml
+                 --driver sim --cycles 50)
+set_tests_properties(LeaksimReplay.OnTheSimDriver PROPERTIES LABELS unit
+                     PASS_REGULAR_EXPRESSION "\"samples\":50,")
