@@ -9,9 +9,12 @@ add_library(leakd_sim
   src/sweep.cpp
   src/threshold_tuning.cpp)
 target_include_directories(leakd_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(leakd_sim PUBLIC leakd_hal_sim leakd_hal leakd_common leakd_core
+target_link_libraries(leakd_sim PUBLIC leakd_hal_sim leakd_hal_replay leakd_hal leakd_config leakd_scenario leakd_recording
+                      leakd_protocol leakd_core
                       Threads::Threads PRIVATE leakd_warnings)
 
 add_executable(leaksim src/leaksim_main.cpp)
 target_link_libraries(leaksim PRIVATE leakd_sim CLI11::CLI11 leakd_warnings)
+# `leaksim replay --driver` runs on any of them (hal/CMakeLists.txt).
+leakd_register_drivers(leaksim DRIVERS ${LEAKD_DRIVERS})
 install(TARGETS leaksim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
