@@ -11,6 +11,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(LEAKD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(LEAKD_TSAN "Build with ThreadSanitizer (not with LEAKD_SANITIZE)" OFF)
 option(LEAKD_BUILD_TESTS "Build the tests" ON)
 option(LEAKD_BUILD_BENCH "Build the benchmarks" ON)
 option(LEAKD_FUZZ "Build the libFuzzer targets (clang only)" OFF)
@@ -36,6 +37,15 @@ if(LEAKD_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(LEAKD_TSAN)
+  if(LEAKD_SANITIZE)
+    message(FATAL_ERROR "LEAKD_TSAN and LEAKD_SANITIZE exclude each other (the tsan preset)")
+  endif()
+  # The real-time thread and the supervisor share the ring, the queues, the parked DAQ's
+  # hand-over: ThreadSanitizer checks that they share nothing else.
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 if(LEAKD_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

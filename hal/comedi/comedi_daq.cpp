@@ -255,7 +255,6 @@ void ComediDaq::configure() {
 
     build_read_list();
     build_write_list();
-    consecutive_failures_ = 0;
     error_.clear();
     description_ = desc.str();
     closer.armed = false;
@@ -356,16 +355,15 @@ IoResult ComediDaq::read(InputFrame& in) noexcept {
                 in.temperature_volts[t] = ai_used_[i] ? comedi_to_physical(c, &ai_[i].poly)
                                                       : std::numeric_limits<double>::quiet_NaN();
             }
-            consecutive_failures_ = 0;
             return {};
         }
         err = done < 0 ? comedi_errno() : EIO;  // a partial list is a failed read too
         if (is_lost(err)) break;                // retrying a vanished device cannot help
     }
     ++counters_.read_failures;
-    ++consecutive_failures_;
-    const bool lost = is_lost(err) || consecutive_failures_ >= config_.max_consecutive_failures;
-    return fail({lost ? IoStatus::device_lost : IoStatus::failed, err}, "read");
+    // Failed or lost for this call only: the limit on failed cycles in a row is the loop's
+    // (daemon::Cycle), so that its daq_failures reason is reported.
+    return fail({is_lost(err) ? IoStatus::device_lost : IoStatus::failed, err}, "read");
 }
 
 IoResult ComediDaq::write(const OutputFrame& out) noexcept {

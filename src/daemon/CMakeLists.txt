@@ -1,3 +1,13 @@
+# leakd_cycle: one period's work without a clock or a socket (read, convert, step, commands with
+# the valve safety rules, write, the snapshot; the failure policy). The real-time loop drives it,
+# and leaksim (src/sim) drives the same cycle, linking this and not the daemon.
+add_library(leakd_cycle
+  src/cycle.cpp
+  src/names.cpp
+  src/valve_control.cpp)
+target_include_directories(leakd_cycle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(leakd_cycle PUBLIC leakd_hal leakd_common leakd_core PRIVATE leakd_warnings)
+
 # leakd. leakd_daemon holds everything but main(), so that the tests build the daemon around a
 # test double of the DAQ.
 add_library(leakd_daemon
@@ -10,7 +20,6 @@ add_library(leakd_daemon
   src/latency_histogram.cpp
   src/leakd_main.cpp
   src/logging.cpp
-  src/names.cpp
   src/peer_credentials.cpp
   src/recorder.cpp
   src/rt_loop.cpp
@@ -18,12 +27,11 @@ add_library(leakd_daemon
   src/status_report.cpp
   src/supervisor.cpp
   src/systemd_notifier.cpp
-  src/unix_listener.cpp
-  src/valve_control.cpp)
+  src/unix_listener.cpp)
 target_include_directories(leakd_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(leakd_daemon PUBLIC LEAKD_VERSION="${PROJECT_VERSION}")
 target_link_libraries(leakd_daemon
-  PUBLIC leakd_hal leakd_common leakd_core Threads::Threads
+  PUBLIC leakd_cycle leakd_hal leakd_common leakd_core Threads::Threads
   PRIVATE spdlog::spdlog CLI11::CLI11 PkgConfig::SYSTEMD yaml-cpp leakd_warnings)
 
 # The drivers leakd can run on: the board, the simulated plant, a recording.

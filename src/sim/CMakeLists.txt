@@ -9,7 +9,7 @@ add_library(leakd_sim
   src/sweep.cpp
   src/threshold_tuning.cpp)
 target_include_directories(leakd_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(leakd_sim PUBLIC leakd_hal_sim leakd_hal leakd_common leakd_core
+target_link_libraries(leakd_sim PUBLIC leakd_cycle leakd_hal_sim leakd_hal leakd_common leakd_core
                       Threads::Threads PRIVATE leakd_warnings)
 
 add_executable(leaksim src/leaksim_main.cpp)

@@ -20,7 +20,12 @@ leakd_add_test(test_hil_faults SOURCES test_faults.cpp leakd_process.cpp
                LIBS leakd_common nlohmann_json::nlohmann_json LABELS hil
                SERIAL_TESTS "FaultsClock.*")
 
-foreach(t test_hil_leakd test_hil_faults)
+# leaksim and leakd run one cycle (daemon::Cycle): the same scenario and seed give the same
+# recording, row for row (issue 14 §3).
+leakd_add_test(test_hil_one_cycle SOURCES test_one_cycle.cpp leakd_process.cpp
+               LIBS nlohmann_json::nlohmann_json LABELS hil)
+
+foreach(t test_hil_leakd test_hil_faults test_hil_one_cycle)
   target_compile_definitions(${t} PRIVATE LEAKD_BIN="$<TARGET_FILE:leakd>"
                              LEAKCTL_BIN="$<TARGET_FILE:leakctl>" LEAKSIM_BIN="$<TARGET_FILE:leaksim>")
   add_dependencies(${t} leakd leakctl leaksim)

@@ -133,7 +133,7 @@ json status_report(const StatusSources& s, bool with_histograms) {
                {"affinity", s.rt && s.rt->affinity},
                {"cpus", s.rt ? json(s.rt->cpus) : json::array()},
                {"problems", s.rt ? json(s.rt->problems) : json::array()}};
-    const auto dc = s.daq.counters();
+    const auto& dc = snap.daq_counters;  // the loop's copy: the driver is the loop's
     r["loop"] = {{"period_s", s.loop.period_s()},
                  {"wall_period_s", o.simulated_clock ? 0.0 : s.loop.period_s() / o.time_scale},
                  {"simulated_clock", o.simulated_clock},

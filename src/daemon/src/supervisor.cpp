@@ -323,8 +323,9 @@ void Supervisor::on_snapshot(const Snapshot& s) {
         if (s.safe_reason == SafeReason::none)
             spdlog::info("outputs follow the commands again");
         else
-            spdlog::error("outputs to their safe values: {}{}", safe_reason_name(s.safe_reason),
-                          s.daq_error ? " (" + daq_.last_error() + ")" : std::string());
+            spdlog::error(
+                "outputs to their safe values: {}{}", safe_reason_name(s.safe_reason),
+                s.daq_error ? " (" + std::string(s.daq_error_message()) + ")" : std::string());
     }
     if (have_latest_ && est.state != latest_.estimate.state)
         spdlog::info("state {} -> {}", core::state_name(latest_.estimate.state),
@@ -334,7 +335,7 @@ void Supervisor::on_snapshot(const Snapshot& s) {
             spdlog::info("valve {}: the test's time is up, closed", valves_[i]);
     if (s.input_error) {
         input_error_ = true;
-        spdlog::error("input: {}", daq_.last_error());
+        spdlog::error("input: {}", s.daq_error_message());
     }
 
     latest_ = s;

@@ -66,28 +66,25 @@ RunSummary run_scenario(const common::Config& config, const plant::Scenario& sce
     const long cycles = std::lround(std::floor(scenario.duration_s / dt + 1e-9));
     const long progress_every = std::max(1L, std::lround(60.0 / dt));
     std::size_t next_command = 0;
-    std::vector<double> percent(config.daq.outputs.size(), 0.0);
-    for (std::size_t i = 0; i < percent.size(); ++i)
-        percent[i] = config.daq.outputs[i].safe_open_percent;
 
     for (long k = 0; k < cycles; ++k) {
+        // The operator's commands due by this cycle's time take effect with its write, as a
+        // command popped by the daemon's loop would.
+        while (next_command < scenario.valve_commands.size() &&
+               scenario.valve_commands[next_command].t_s <= loop.next_t_s() + 1e-9) {
+            const auto& c = scenario.valve_commands[next_command++];
+            if (!loop.set_valve(c.valve, c.open_percent))
+                throw std::runtime_error("scenario valve command: no analog output drives valve '" +
+                                         c.valve + "' (daq.outputs)");
+        }
         (void)loop.cycle();
         const core::Estimate& e = loop.estimate();
         summary.add(e);
         events.add(e);
         if (options.on_estimate) options.on_estimate(e);
-        // The operator's commands due by now take effect with this cycle's write, as a
-        // command popped by the daemon's loop would.
-        while (next_command < scenario.valve_commands.size() &&
-               scenario.valve_commands[next_command].t_s <= e.t_s + 1e-9) {
-            const auto& c = scenario.valve_commands[next_command++];
-            if (!loop.set_valve(c.valve, c.open_percent))
-                throw std::runtime_error("scenario valve command: no analog output drives valve '" +
-                                         c.valve + "' (daq.outputs)");
-            for (std::size_t i = 0; i < percent.size(); ++i)
-                if (config.daq.outputs[i].valve == c.valve) percent[i] = c.open_percent;
-        }
-        record.add(loop.input(), e, percent);
+        const daemon::Snapshot& snap = loop.snapshot();
+        record.add(loop.input(), e,
+                   std::span<const double>(snap.valve_percent.data(), snap.valve_count));
         if (options.progress && k % progress_every == 0)
             options.progress(static_cast<double>(k) / static_cast<double>(cycles));
     }

@@ -37,6 +37,7 @@ class ComediDaq final : public Daq {
     IoResult write(const OutputFrame& out) noexcept override;
     bool reopen() override;
     [[nodiscard]] std::string last_error() const override { return error_.str(); }
+    [[nodiscard]] std::string_view error_text() const noexcept override { return error_.view(); }
     [[nodiscard]] DaqCounters counters() const noexcept override { return counters_; }
 
     /// What configure() found, for `leakd --check-config` and the logs: subdevices, ranges,
@@ -84,7 +85,6 @@ class ComediDaq final : public Daq {
 
     OutputFrame safe_;
     bool active_ = false;
-    int consecutive_failures_ = 0;
     DaqCounters counters_;
     ErrorText error_;
     std::string description_;

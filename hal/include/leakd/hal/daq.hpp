@@ -71,7 +71,9 @@ enum class IoStatus : std::uint8_t {
     bad_input,    ///< replay: the recording is corrupt at last_error()'s line and column; stop
 };
 
-/// Transfer statistics since configure(), read outside the real-time path (status).
+/// Transfer statistics since configure(). Read by the DAQ's owner only (the loop's cycle, or
+/// the supervisor while the loop has parked the device): the supervisor sees them in the
+/// snapshot (daemon::Cycle).
 struct DaqCounters {
     std::uint64_t reads = 0;          ///< read() calls
     std::uint64_t read_failures = 0;  ///< cycles whose read failed after the retries
@@ -118,9 +120,12 @@ class Daq {
     /// or the loop between cycles when the config allows). False while the device is absent.
     virtual bool reopen() = 0;
 
-    /// Text of the last error (e.g. comedi_strerror), from a buffer the driver owns: readable
-    /// from outside the real-time path without allocating in it.
+    /// Text of the last error (e.g. comedi_strerror), from a buffer the driver owns. Like the
+    /// counters, for the DAQ's owner only.
     [[nodiscard]] virtual std::string last_error() const = 0;
+    /// The same without allocating (the cycle copies it into the snapshot): valid until the
+    /// next call on the driver.
+    [[nodiscard]] virtual std::string_view error_text() const noexcept { return {}; }
 
     /// Not real-time: while the loop has parked the device (lost, or too many failures) it
     /// does not read it; before each reopen() the supervisor says how many loop cycles passed
@@ -131,7 +136,7 @@ class Daq {
     /// Replay only: true when the recording has no more samples.
     [[nodiscard]] virtual bool exhausted() const noexcept { return false; }
 
-    /// Transfer statistics (zero for drivers that do not count).
+    /// Transfer statistics (zero for drivers that do not count); the owner's only, as above.
     [[nodiscard]] virtual DaqCounters counters() const noexcept { return {}; }
 };
 

@@ -6,6 +6,7 @@
 #include <cstdarg>
 #include <cstdio>
 #include <string>
+#include <string_view>
 
 namespace leakd::hal {
 
@@ -19,6 +20,7 @@ class ErrorText {
     }
     void clear() noexcept { buf_[0] = '\0'; }
     [[nodiscard]] std::string str() const { return std::string(buf_.data()); }
+    [[nodiscard]] std::string_view view() const noexcept { return buf_.data(); }
     [[nodiscard]] bool empty() const noexcept { return buf_[0] == '\0'; }
 
   private:

@@ -33,6 +33,7 @@ class ReplayDaq final : public Daq {
     /// A recording cannot resume where it broke: false.
     bool reopen() override;
     [[nodiscard]] std::string last_error() const override { return error_.str(); }
+    [[nodiscard]] std::string_view error_text() const noexcept override { return error_.view(); }
     /// True once the last row has been delivered. A corrupt row keeps it false: the next
     /// read() reports it (bad_input), so a loop that stops on exhausted() cannot miss it.
     [[nodiscard]] bool exhausted() const noexcept override { return !has_next_ && !broken_; }

@@ -47,6 +47,7 @@ class SimDaq final : public Daq {
     /// The plant runs on by `cycles` sample periods, as if they had been read.
     void cycles_unread(std::uint64_t cycles) noexcept override;
     [[nodiscard]] std::string last_error() const override { return error_.str(); }
+    [[nodiscard]] std::string_view error_text() const noexcept override { return error_.view(); }
     [[nodiscard]] DaqCounters counters() const noexcept override { return counters_; }
 
     /// The plant, for truth and scoring (leaksim, HIL tests). Valid after configure().

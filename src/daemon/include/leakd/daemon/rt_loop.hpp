@@ -1,14 +1,15 @@
 #pragma once
-// The real-time loop of ARCHITECTURE.md, one cycle:
-//   sleep to the absolute deadline → daq.read → convert (NAMUR) → engine.step → apply pending
-//   commands (valve set points, ack, rearm) → daq.write → push a snapshot → histograms,
-//   heartbeat.
+// The real-time loop of docs/architecture.md: the clock and the queues around one Cycle
+// (read → convert → step → commands → write → snapshot, daemon/cycle.hpp):
+//   sleep to the absolute deadline → Cycle::run (commands from the supervisor's queue) → push
+//   the snapshot → histograms, heartbeat → the deadline policy (missed deadlines go safe).
 // Nothing on that path allocates, locks, logs or makes a system call but the DAQ's, the sleep
 // and the clock read (vDSO): tests/unit/daemon/test_rt_allocation.cpp and
 // test_rt_syscalls.cpp prove it. Everything here is built before the loop starts.
 //
 // The supervisor is the single producer of commands and the single consumer of snapshots and
-// results; the loop is the other end of each queue.
+// results; the loop is the other end of each queue. The DAQ is the loop's while it is not
+// parked, the supervisor's (to reopen it) while it is: the parked flag hands it over.
 
 #include <atomic>
 #include <cstdint>
@@ -18,13 +19,12 @@
 
 #include "leakd/common/config.hpp"
 #include "leakd/core/engine.hpp"
+#include "leakd/daemon/cycle.hpp"
 #include "leakd/daemon/cycle_clock.hpp"
 #include "leakd/daemon/latency_histogram.hpp"
 #include "leakd/daemon/rt_command.hpp"
 #include "leakd/daemon/snapshot.hpp"
-#include "leakd/daemon/valve_control.hpp"
 #include "leakd/hal/daq.hpp"
-#include "leakd/hal/input_conversion.hpp"
 #include "leakd/hal/valve_outputs.hpp"
 
 namespace leakd::daemon {
@@ -39,7 +39,7 @@ struct RtLoopOptions {
     bool wait_for_reopen = false;
 };
 
-class RtLoop {
+class RtLoop final : private CommandPort {
   public:
     /// Builds the engine, the conversions and the queues; the DAQ must be configured and
     /// active. Throws (ParameterError, DaqError) on a configuration the engine refuses.
@@ -104,8 +104,8 @@ class RtLoop {
 
     [[nodiscard]] const LatencyHistogram& wake_latency() const noexcept { return wake_hist_; }
     [[nodiscard]] const LatencyHistogram& cycle_time() const noexcept { return cycle_hist_; }
-    [[nodiscard]] const hal::ValveOutputs& outputs() const noexcept { return outputs_; }
-    [[nodiscard]] const core::Engine& engine_for_setup() const noexcept { return engine_; }
+    [[nodiscard]] const hal::ValveOutputs& outputs() const noexcept { return cycle_.outputs(); }
+    [[nodiscard]] const core::Engine& engine_for_setup() const noexcept { return cycle_.engine(); }
     [[nodiscard]] std::size_t command_capacity() const noexcept {
         return options_.command_capacity;
     }
@@ -113,19 +113,17 @@ class RtLoop {
     [[nodiscard]] const RtLoopOptions& options() const noexcept { return options_; }
 
   private:
-    void read_inputs(Snapshot& s) noexcept;
-    void apply_commands(Snapshot& s) noexcept;
-    void write_outputs(Snapshot& s) noexcept;
-    void publish(const Snapshot& s) noexcept;
-    void enter_safe(SafeReason why) noexcept;
+    // CommandPort: the supervisor's queues.
+    bool next(RtCommand& c) noexcept override { return commands_.pop(c); }
+    // Never full: the supervisor keeps at most command_capacity commands in flight.
+    void done(const RtResult& r) noexcept override { (void)results_.push(r); }
 
-    hal::Daq& daq_;
+    void wait_while_parked() noexcept;
+    void publish(const Snapshot& s) noexcept;
+
     RtLoopOptions options_;
     double period_s_;
-    core::Engine engine_;
-    hal::InputConversion conversion_;
-    hal::ValveOutputs outputs_;
-    ValveControl valves_;
+    Cycle cycle_;
     CycleClock clock_;
     LatencyHistogram wake_hist_, cycle_hist_;
 
@@ -143,19 +141,13 @@ class RtLoop {
     std::atomic<std::uint64_t> parked_until_{0};  ///< simulated clock: parked cycles run to here
 
     // Loop state (real-time thread only).
-    int max_failures_;
+    hal::Daq& daq_;
     int max_misses_;
     std::uint64_t period_index_ = 0;
-    int consecutive_failures_ = 0;
     int consecutive_misses_ = 0;
-    SafeReason safe_ = SafeReason::none;
-    bool input_error_ = false;
     std::uint32_t skipped_ = 0;
     std::int64_t last_cycle_ns_ = 0;
-    std::uint64_t misses_total_ = 0, skipped_total_ = 0, failures_total_ = 0, dropped_total_ = 0;
-    hal::InputFrame in_frame_;
-    hal::ConvertedInput converted_;
-    hal::OutputFrame out_frame_;
+    std::uint64_t misses_total_ = 0, skipped_total_ = 0, dropped_total_ = 0;
     Snapshot snap_;
 };
 

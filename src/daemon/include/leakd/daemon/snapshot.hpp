@@ -1,6 +1,8 @@
 #pragma once
 // What the real-time loop hands to the supervisor every cycle, through a lock-free SPSC ring:
-// one plain, fixed-size struct (no pointer, no string), copied whole.
+// one plain, fixed-size struct (no pointer, no string), copied whole. It is the only way the
+// DAQ's state (its counters, its last error) reaches the supervisor: the driver is the loop's
+// (daemon::Cycle) while it is not parked.
 
 #include <array>
 #include <cstdint>
@@ -34,6 +36,7 @@ std::string_view valve_change_name(ValveChange c);
 
 struct Snapshot {
     static constexpr double none = std::numeric_limits<double>::quiet_NaN();
+    static constexpr std::size_t error_text_size = 256;
 
     std::uint64_t cycle = 0;  ///< period index since start (skipped periods included)
     double t_s = 0.0;         ///< plant time of the sample
@@ -53,7 +56,14 @@ struct Snapshot {
     int daq_error = 0;
     bool daq_parked = false;    ///< the loop left the DAQ to the supervisor to reopen
     bool end_of_input = false;  ///< replay: the recording has ended; the loop stops
-    bool input_error = false;   ///< replay: it ended on a corrupt row (Daq::last_error())
+    bool input_error = false;   ///< replay: it ended on a corrupt row (daq_error_message())
+    /// The driver's transfer statistics and its last error text (NUL-terminated, cut at
+    /// error_text_size - 1 bytes), as of the last cycle that owned the DAQ.
+    hal::DaqCounters daq_counters;
+    std::array<char, error_text_size> daq_error_text{};
+    [[nodiscard]] std::string_view daq_error_message() const noexcept {
+        return daq_error_text.data();
+    }
 
     std::int64_t wake_latency_ns = 0;
     std::int64_t cycle_time_ns = 0;     ///< of the previous cycle (this one is not over yet)
