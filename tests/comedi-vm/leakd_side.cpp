@@ -450,8 +450,10 @@ void error_paths(const common::DaqConfig& good, const std::string& comedi_test_k
         check(all, "a failed read marks every channel daq_error");
         d.read(f);
         const auto r3 = d.read(f);
-        check(r3.status == hal::IoStatus::device_lost,
-              "max_consecutive failed cycles report the device lost",
+        // The driver reports each call; the limit on failed cycles is the loop's
+        // (daemon::Cycle, its daq_failures reason), counted once.
+        check(r3.status == hal::IoStatus::failed,
+              "max_consecutive failed cycles are still failed ones to the driver",
               std::to_string(static_cast<int>(r3.status)));
         a.deactivate(hal::OutputFrame{});  // releases the lock
         check(d.reopen() && d.read(f).ok(), "reads succeed again once the lock is released",

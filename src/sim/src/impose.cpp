@@ -256,8 +256,8 @@ PlantSeries run_noise_free(const common::Config& config, const plant::Scenario& 
         s.values[1].push_back(t.q_out_m3s);
         s.values[2].push_back(t.h_in_m);
         s.values[3].push_back(t.h_out_m);
-        // An operator's command stamped by the engine's time (k + 1)·Δt in `leaksim run` is
-        // written, so reaches the plant, at the next read, plant time (k + 1)·Δt.
+        // An operator's command due by k·Δt is written by `leaksim run`'s cycle k, so reaches
+        // the plant at the next read, plant time (k + 1)·Δt.
         const double now = static_cast<double>(k) * dt;
         while (next_command < scenario.valve_commands.size() &&
                scenario.valve_commands[next_command].t_s <= now + 1e-9) {

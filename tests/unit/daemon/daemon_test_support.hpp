@@ -160,9 +160,7 @@ class BorrowedDaq final : public hal::Daq {
     hal::IoResult write(const hal::OutputFrame& out) noexcept override { return d_.write(out); }
     bool reopen() override { return d_.reopen(); }
     [[nodiscard]] std::string last_error() const override { return d_.last_error(); }
-    [[nodiscard]] std::string_view error_text() const noexcept override {
-        return d_.error_text();
-    }
+    [[nodiscard]] std::string_view error_text() const noexcept override { return d_.error_text(); }
     [[nodiscard]] bool exhausted() const noexcept override { return d_.exhausted(); }
 
   private:
