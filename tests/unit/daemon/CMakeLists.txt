@@ -10,6 +10,9 @@ leakd_add_test(test_daemon
     test_recorder.cpp
   LIBS leakd_daemon leakd_ctl yaml-cpp)
 
+# The cycle alone links neither the daemon nor its sockets (leaksim runs it too).
+leakd_add_test(test_cycle SOURCES test_cycle.cpp LIBS leakd_cycle leakd_hal_sim)
+
 # Its own binary: it replaces the global operator new (and malloc) to count allocations.
 leakd_add_test(test_rt_allocation SOURCES test_rt_allocation.cpp LIBS leakd_daemon)
 # g++ 12 cannot see that the replaced operator new pairs with the replaced operator delete.
