@@ -1,5 +1,5 @@
 // The real-time loop's cycle allocates nothing: counted with a replaced global operator new
-// and, outside the sanitizer build (whose allocator owns malloc), with malloc itself replaced
+// and, outside the sanitizer builds (whose allocators own malloc), with malloc itself replaced
 // (Eigen allocates with malloc, not new). Every path of the cycle runs while counting: warm-up,
 // monitoring, valve commands and their results, the alarm, ack, rearm, failed reads, the safe
 // outputs, the parked DAQ and its return, a full ring.
@@ -15,7 +15,7 @@
 #include "leakd/common/config.hpp"
 #include "leakd/daemon/rt_loop.hpp"
 
-#if !defined(__SANITIZE_ADDRESS__)
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
 // glibc's own entry points, under the names it exports for exactly this use.
 extern "C" void* __libc_malloc(std::size_t);
 extern "C" void* __libc_calloc(std::size_t, std::size_t);

@@ -140,6 +140,13 @@ TEST(RtLoopSyscalls, ACycleOnSimDaqCallsOnlyTheSleepAndTheClock) {
 }
 
 TEST(RtLoopSyscallsSelfCheck, TheFilterCatchesASystemCall) {
+#if defined(__SANITIZE_THREAD__)
+    // ThreadSanitizer wraps signal handlers: its runtime handles the SIGSYS with system calls
+    // of its own, which the filter kills, before the test's handler runs. The loop's own
+    // cycles are checked under the filter above in this build too; this check of the
+    // machinery runs in the release and ASan builds.
+    GTEST_SKIP() << "SIGSYS handling under ThreadSanitizer";
+#endif
     // The same machinery must fail when the loop does make a call: here, a DAQ doing I/O.
     auto cfg = common::load_config(std::string(LEAKD_SOURCE_DIR) + "/config/prototype.yaml");
     test::FakeDaq daq(cfg);
