@@ -2,22 +2,29 @@
 # test double of the DAQ.
 add_library(leakd_daemon
   src/client_connection.cpp
+  src/client_hub.cpp
+  src/command_desk.cpp
   src/config_fingerprint.cpp
   src/config_report.cpp
   src/cycle_clock.cpp
   src/daemon.cpp
+  src/event_loop.cpp
   src/event_publisher.cpp
+  src/journal_sink.cpp
   src/latency_histogram.cpp
   src/leakd_main.cpp
   src/logging.cpp
   src/names.cpp
   src/peer_credentials.cpp
   src/recorder.cpp
+  src/recording_sink.cpp
   src/rt_loop.cpp
   src/rt_thread.cpp
+  src/socket_sink.cpp
   src/status_report.cpp
   src/supervisor.cpp
   src/systemd_notifier.cpp
+  src/systemd_sink.cpp
   src/unix_listener.cpp
   src/valve_control.cpp)
 target_include_directories(leakd_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -16,6 +16,11 @@ ClientConnection::~ClientConnection() {
     if (fd_ >= 0) ::close(fd_);
 }
 
+std::string ClientConnection::who() const {
+    return "uid " + std::to_string(peer_.uid) + " pid " + std::to_string(peer_.pid) + " (client " +
+           std::to_string(id_) + ")";
+}
+
 ClientConnection::ReadStatus ClientConnection::read_available(std::size_t budget,
                                                               std::vector<std::string>& lines,
                                                               std::vector<Overlong>& overlong) {

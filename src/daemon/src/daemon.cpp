@@ -10,11 +10,9 @@
 
 #include "leakd/common/config_error.hpp"
 #include "leakd/daemon/logging.hpp"
-#include "leakd/daemon/recorder.hpp"
 #include "leakd/daemon/rt_loop.hpp"
 #include "leakd/daemon/rt_thread.hpp"
 #include "leakd/daemon/supervisor.hpp"
-#include "leakd/daemon/systemd_notifier.hpp"
 
 namespace leakd::daemon {
 
@@ -98,17 +96,9 @@ int Daemon::run() {
     }
     spdlog::info("DAQ ({}) configured; outputs at their safe values", daq->driver());
 
-    std::vector<std::string> valves;
-    for (std::size_t i = 0; i < loop->outputs().count(); ++i)
-        valves.push_back(loop->outputs().output(i).valve);
-    Recorder recorder(config.recording, valves, config.daq.measures_temperature());
-    SystemdNotifier notifier;
-    Supervisor supervisor(config, overrides, *loop, *daq, recorder, logging, tap, notifier,
-                          control_fd_);
+    Supervisor supervisor(config, overrides, *loop, *daq, logging, control_fd_);
     try {
-        recorder.open();
-        if (recorder.enabled()) spdlog::info("recording to {}", recorder.path());
-        supervisor.open_socket();
+        supervisor.open();
     } catch (const std::exception& e) {
         spdlog::critical("{}", e.what());
         daq->deactivate(loop->outputs().safe());

@@ -63,11 +63,13 @@ class ClientConnection {
     [[nodiscard]] int fd() const { return fd_; }
     [[nodiscard]] std::uint64_t id() const { return id_; }
     [[nodiscard]] const PeerCredentials& peer() const { return peer_; }
+    /// For the log: "uid 1000 pid 4242 (client 17)".
+    [[nodiscard]] std::string who() const;
     [[nodiscard]] std::uint64_t dropped_total() const { return dropped_total_; }
     [[nodiscard]] std::uint64_t sent_messages() const { return sent_; }
     [[nodiscard]] std::size_t queued() const { return queue_.size(); }
 
-    // Subscriptions (managed by the supervisor).
+    // Subscriptions and commands in flight (managed by the command desk).
     protocol::TopicMask topics = 0;
     int decimation = 1;
     int in_flight = 0;      ///< commands waiting for the real-time loop

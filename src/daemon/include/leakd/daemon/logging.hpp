@@ -42,6 +42,8 @@ class Logging {
     /// Reopens the log file (SIGHUP) and applies a new level and file name (a reload).
     void reopen(const common::DaemonConfig& config);
     [[nodiscard]] bool journald() const { return journald_; }
+    /// The copy of every message for the socket's `log` topic (may be null).
+    [[nodiscard]] const std::shared_ptr<LogTap>& tap() const { return tap_; }
 
   private:
     void build(const common::DaemonConfig& config);

@@ -1,0 +1,33 @@
+#pragma once
+// The journal as a snapshot sink: what the socket tells, told to operators reading the log
+// (spdlog: journald under systemd). Alarms, isolation results (or a solution outside the
+// pipe), the outputs going safe and back, state changes, valve tests that ran out, a replay's
+// bad input.
+
+#include <string>
+#include <vector>
+
+#include "leakd/daemon/snapshot_sink.hpp"
+#include "leakd/hal/daq.hpp"
+
+namespace leakd::daemon {
+
+class JournalSink final : public SnapshotSink {
+  public:
+    /// `valves`: the output names in output order.
+    JournalSink(const common::Config& config, std::vector<std::string> valves, const hal::Daq& daq);
+
+    void on_snapshot(const Snapshot& s) override;
+
+  private:
+    /// The DAQ's text for the snapshot's error (the one place the journal reads it).
+    [[nodiscard]] std::string daq_error_text(const Snapshot& s) const;
+
+    double pipe_length_m_;
+    std::vector<std::string> valves_;
+    const hal::Daq& daq_;
+    Snapshot previous_{};
+    bool have_previous_ = false;
+};
+
+}  // namespace leakd::daemon

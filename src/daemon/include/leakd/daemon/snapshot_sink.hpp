@@ -1,0 +1,36 @@
+#pragma once
+// Where the supervisor hands every snapshot of the real-time loop: the recording, the journal,
+// the socket's events, systemd. Each output is one SnapshotSink, registered in one list
+// (Supervisor::Supervisor); a new output (a SCADA protocol, say) is one more class and one
+// more line there (docs/architecture.md "Adding an output"). Sinks run on the supervisor
+// thread, in the order of the list, never on the real-time path: they may allocate, log and
+// write.
+
+#include "leakd/common/config.hpp"
+#include "leakd/daemon/snapshot.hpp"
+
+namespace leakd::daemon {
+
+class SnapshotSink {
+  public:
+    SnapshotSink() = default;
+    virtual ~SnapshotSink() = default;
+    SnapshotSink(const SnapshotSink&) = delete;
+    SnapshotSink& operator=(const SnapshotSink&) = delete;
+
+    /// Every cycle's snapshot, in cycle order, none skipped (the ring may have dropped some
+    /// on the real clock: Snapshot::snapshots_dropped counts them).
+    virtual void on_snapshot(const Snapshot& s) = 0;
+    /// The supervisor's tick (a fraction of a period), after the snapshots are drained;
+    /// `wall_s` is monotonic wall time: flushing, periodic reports.
+    virtual void tick(double /*wall_s*/) {}
+    /// SIGHUP: files are closed and opened again (logrotate), before the configuration is
+    /// re-read.
+    virtual void reopen() {}
+    /// A reload applied: `config` is the running configuration with what changed at once.
+    virtual void reconfigure(const common::Config& /*config*/) {}
+    /// Shutdown, after the last snapshot.
+    virtual void close() {}
+};
+
+}  // namespace leakd::daemon
