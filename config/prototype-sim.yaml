@@ -93,7 +93,7 @@ plant:                        # the simulated plant (docs/configuration.md, docs
   reaches: 68                 # fine grid: dz = 1.25 m, time step dz/b = 3.47 ms
   friction:                   # quasi-steady, per reach from its own Reynolds number
     model: swamee_jain        # swamee_jain | constant (then f: ...)
-    roughness_m: 4.4e-5       # f = 0.0214 at 4.6 L/s (ALGORITHM.md 9: 0.02144)
+    roughness_m: 4.4e-5       # f = 0.0214 at 4.6 L/s (docs/algorithm.md "Experiment 1": 0.02144)
   upstream:                   # pump on a VFD: H = suction + s^2*H0 + s*a1*Q - a2*Q|Q|
     type: pump                # pump | reservoir (then head_m: ...)
     suction_head_m: 1.383     # supply tank level

@@ -124,7 +124,8 @@ TEST(ThePaperScheme, IsStillAvailableAndDetectsExperiment1) {
     ASSERT_TRUE(s.detection_delay_s);
     EXPECT_NEAR(*s.detection_delay_s, 24.0, 3.0);  // the paper's 24 s
     ASSERT_TRUE(s.position_error_m);
-    // ALGORITHM.md §11: one frozen friction factor is biased on this plant (1–3 m).
+    // docs/algorithm.md "Sensitivities": one frozen friction factor is biased on this plant (1–3
+    // m).
     EXPECT_GT(*s.position_error_m, 0.5);
     EXPECT_LT(*s.position_error_m, 4.0);
 }

@@ -1,5 +1,6 @@
 // The `daq:` section: driver, board, channel map, 4–20 mA scaling, NAMUR NE 43 thresholds,
-// valve outputs and the failure policy (hal/ uses it; ALGORITHM.md §9 gives the hardware).
+// valve outputs and the failure policy (hal/ uses it; docs/algorithm.md "The prototype" gives the
+// hardware).
 
 #include "leakd/common/daq_config.hpp"
 

@@ -1,4 +1,4 @@
-// The `detector:` section: the LDI algorithm's parameters (ALGORITHM.md §2–9).
+// The `detector:` section: the LDI algorithm's parameters (docs/algorithm.md).
 
 #include <limits>
 

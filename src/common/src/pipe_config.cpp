@@ -1,4 +1,5 @@
-// The `pipe:` section: the physical pipe (ALGORITHM.md §1, §9) and its position map.
+// The `pipe:` section: the physical pipe (docs/algorithm.md (1)–(3), "The prototype") and its
+// position map.
 
 #include "leakd/common/config_sections.hpp"
 

@@ -1,4 +1,4 @@
-// Scenario files (CONTRACTS.md §3): duration, seed, pump set points, leaks, sensor overrides,
+// Scenario files (docs/configuration.md): duration, seed, pump set points, leaks, sensor overrides,
 // faults, valve commands and plant overrides.
 
 #include <cstdint>

@@ -1,4 +1,4 @@
-// leakctl: the operator's command line for leakd (CONTRACTS.md §5, docs/operations.md).
+// leakctl: the operator's command line for leakd (docs/operations.md "leakctl").
 // Exit codes: 0 success; 1 leakd answered with an error (printed), or `watch --until` did not
 // see the state in time; 2 bad usage; 3 leakd is not reachable (the message names the socket).
 

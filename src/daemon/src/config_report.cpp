@@ -1,5 +1,6 @@
 // What `leakd --check-config` prints: the values derived from the configuration (N, b, Δt,
-// Ca, ALGORITHM.md §1–2) and the channel map, so that a site can check them before starting.
+// Ca, docs/algorithm.md (1)–(7), (30)) and the channel map, so that a site can check them before
+// starting.
 
 #include <cstdio>
 #include <string>
@@ -28,7 +29,7 @@ std::string g(double v) {
 
 std::string describe_config(const common::Config& c) {
     const core::DerivedPipe p = core::validate(c.engine);
-    std::string out = c.path + ": valid\n\npipe and model (ALGORITHM.md 1-2)\n";
+    std::string out = c.path + ": valid\n\npipe and model (docs/algorithm.md (1)-(7), (30))\n";
     out += line("  Z   = %g m (equivalent length), D = %g m, A = %.6g m2", p.length_m, p.diameter_m,
                 p.area_m2);
     out += line("  b   = %.6g m/s (%s)", p.wave_speed_ms,

@@ -23,8 +23,9 @@ std::unique_ptr<hal::Daq> make_daq(const common::Config& config) {
                                                     config.engine.sample_period_s);
         case common::DaqDriver::sim: {
             if (config.daq.sim.scenario.empty())
-                throw common::ConfigError({config.path, 0, 0}, "daq.sim.scenario",
-                                          "the sim driver needs a scenario (CONTRACTS.md 3)");
+                throw common::ConfigError(
+                    {config.path, 0, 0}, "daq.sim.scenario",
+                    "the sim driver needs a scenario (docs/configuration.md, scenario files)");
             auto scenario = common::load_scenario(config.daq.sim.scenario, config);
             const auto plant = config.plant ? *config.plant : common::configured_plant(config);
             return std::make_unique<hal::SimDaq>(config.daq, plant, std::move(scenario),

@@ -1,4 +1,4 @@
-// leakd's command line (CONTRACTS.md §4 and the extensions of docs/operations.md).
+// leakd's command line (docs/operations.md "leakd").
 
 #include <cstdio>
 #include <string>

@@ -1,4 +1,5 @@
-// leakd: the real-time leak detection daemon (ARCHITECTURE.md, CONTRACTS.md §4).
+// leakd: the real-time leak detection daemon (docs/architecture.md; its command line:
+// docs/operations.md "leakd").
 
 #include "leakd/daemon/daemon.hpp"
 #include "leakd/daemon/daq_factory.hpp"

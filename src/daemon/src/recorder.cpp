@@ -129,7 +129,7 @@ void Recorder::append(const Snapshot& s) {
         ++rows_lost_;
         return;
     }
-    // The required columns always hold a number (CONTRACTS.md §1), so that every recording
+    // The required columns always hold a number (docs/recording.md), so that every recording
     // replays: a channel without a value (a failed read) repeats its last one, and its status
     // column says why. The temperatures are optional columns: a failed one is written as nan.
     core::Sample sample = s.sample;

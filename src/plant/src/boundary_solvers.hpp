@@ -1,6 +1,6 @@
 #pragma once
 // Closed-form solutions of the characteristic equations meeting a boundary or a leak.
-// Notation (ALGORITHM.md (5)–(6)): along C+ arriving at a node, Q = Cp − Ca·H; along C−,
+// Notation (docs/algorithm.md (5)–(6)): along C+ arriving at a node, Q = Cp − Ca·H; along C−,
 // Q = Cn + Ca·H, with Cp, Cn formed from the previous step at the neighbouring nodes.
 
 #include <cmath>

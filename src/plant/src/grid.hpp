@@ -1,6 +1,6 @@
 #pragma once
 // The plant's fine grid: N reaches of Δz = Z/N, time step Δz/b (Courant number 1), and the
-// constants of the characteristic equations (ALGORITHM.md (2)–(6)).
+// constants of the characteristic equations (docs/algorithm.md (2)–(6)).
 
 #include "leakd/plant/plant_config.hpp"
 
@@ -21,7 +21,7 @@ struct Grid {
     double kinematic_viscosity_m2s = 0.0;  ///< ν, the configured one
 };
 
-/// Wave speed of a thin-walled elastic pipe, ALGORITHM.md (3).
+/// Wave speed of a thin-walled elastic pipe, docs/algorithm.md (3).
 double thin_wall_wave_speed(const PipeSpec& pipe);
 
 /// Validates the pipe and N and derives the grid; throws PlantError naming the key.

@@ -1,4 +1,4 @@
-// The plant: fine-grid method of characteristics (ALGORITHM.md (5)–(6) on N reaches, friction
+// The plant: fine-grid method of characteristics (docs/algorithm.md (5)–(6) on N reaches, friction
 // per reach from its own flow), boundaries, leaks, valves and instruments. docs/plant.md.
 
 #include "leakd/plant/plant.hpp"

@@ -1,4 +1,4 @@
-// leaksim: the offline tool (CONTRACTS.md §2): run a scenario against the simulated plant,
+// leaksim: the offline tool (docs/leaksim.md): run a scenario against the simulated plant,
 // replay a recording, sweep many leaks, impose a simulated leak on a real recording, tune the
 // threshold, run the plant alone.
 // Exit codes: 0 the run completed (whatever it found); 2 bad arguments or input.

@@ -1,5 +1,5 @@
-// Scenario files (CONTRACTS.md §3; src/common/src/scenario_loader.cpp): the shipped scenarios
-// and every class of bad input, each naming file, line and key.
+// Scenario files (docs/configuration.md "Scenario files"; src/common/src/scenario_loader.cpp): the
+// shipped scenarios and every class of bad input, each naming file, line and key.
 
 #include <cmath>
 #include <filesystem>

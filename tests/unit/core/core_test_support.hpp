@@ -1,6 +1,6 @@
 #pragma once
-// Test fixtures for the core: the prototype's parameters (ALGORITHM.md §9, as test data) and
-// exact steady-state signals built from Darcy–Weisbach.
+// Test fixtures for the core: the prototype's parameters (docs/algorithm.md "The prototype", as
+// test data) and exact steady-state signals built from Darcy–Weisbach.
 
 #include <cmath>
 #include <numbers>

@@ -217,7 +217,8 @@ TEST(SteadyStateIsolator, ConfidenceIntervalShrinksWithData) {
     EXPECT_LT(ci_long, ci_short);
     EXPECT_LT(std::abs(iso.position() - 40.0), ci_long);
     // The law's part alone is |dz/ds|·σ_s with dz/ds = −S_ah/S_aa = −ΔH/a (one steady state):
-    // about 0.2 m for 0.01 % here (ALGORITHM.md §11: 0.1 % of friction moves z by ≈ 2 m).
+    // about 0.2 m for 0.01 % here (docs/algorithm.md "Sensitivities": 0.1 % of friction moves z by
+    // ≈ 2 m).
     const double k = 1.0 / (2 * 9.81 * D * A * A);
     const double law_part =
         (p.h_in - p.h_out) / (k * 0.021 * (p.q_in * p.q_in - p.q_out * p.q_out)) * 1e-4;

@@ -1,4 +1,4 @@
-// The recording: CONTRACTS.md §1's columns and the superset, rotation, flushing, reopening,
+// The recording: docs/recording.md's columns and the superset, rotation, flushing, reopening,
 // and that it reads back through the replay reader.
 
 #include <cmath>

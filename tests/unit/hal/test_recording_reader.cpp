@@ -1,4 +1,4 @@
-// The recording CSV of CONTRACTS.md §1: columns by name in any order, others ignored, the
+// The recording CSV of docs/recording.md: columns by name in any order, others ignored, the
 // period checked against Δt within 1 %, and every kind of bad input named by line and column.
 
 #include <cmath>

@@ -1,5 +1,5 @@
-// The prototype's defaults (ALGORITHM.md §9–10) and the plant's behaviour over a scenario:
-// pump ramps, leaks and their truth, valves, stepping, determinism.
+// The prototype's defaults (docs/algorithm.md "The prototype", "Experiment 1") and the plant's
+// behaviour over a scenario: pump ramps, leaks and their truth, valves, stepping, determinism.
 
 #include <cmath>
 
@@ -30,7 +30,8 @@ TEST(Prototype, OperatingPointsOfThePaper) {
 }
 
 TEST(Prototype, FrictionNearThePapers) {
-    // 0.02144 before the operating-point change (ALGORITHM.md §10); it falls as the flow rises.
+    // 0.02144 before the operating-point change (docs/algorithm.md "Experiment 1"); it falls as the
+    // flow rises.
     const Truth a = steady_at(0.80);
     EXPECT_NEAR(a.mean_friction, 0.0214, 0.005 * 0.0214);
     const Truth b = steady_at(0.86);
@@ -72,7 +73,7 @@ TEST(Prototype, GridOfThePrototype) {
     Plant p(test::prototype_config(), s);
     EXPECT_EQ(p.reaches(), 68);
     EXPECT_DOUBLE_EQ(p.reach_length_m(), 1.25);
-    EXPECT_NEAR(p.wave_speed_ms(), 360.4, 0.1);  // ALGORITHM.md (3) with E = 1.38 GPa
+    EXPECT_NEAR(p.wave_speed_ms(), 360.4, 0.1);  // docs/algorithm.md (3) with E = 1.38 GPa
     EXPECT_DOUBLE_EQ(p.step_s(), 1.25 / p.wave_speed_ms());
     EXPECT_EQ(p.heads().size(), 69u);
 }

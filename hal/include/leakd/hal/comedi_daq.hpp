@@ -1,5 +1,5 @@
 #pragma once
-// ComediDaq: an NI PCI-6014-class board through libcomedi (ALGORITHM.md §9).
+// ComediDaq: an NI PCI-6014-class board through libcomedi (docs/algorithm.md "The prototype").
 //
 // configure(): opens the device, finds the AI and AO subdevices by type, picks each channel's
 // range with comedi_find_range for the configured span, takes the calibrated converter

@@ -1,5 +1,5 @@
 #pragma once
-// ReplayDaq: a recording (CONTRACTS.md §1) played through the Daq interface. Reads deliver
+// ReplayDaq: a recording (docs/recording.md) played through the Daq interface. Reads deliver
 // engineering values (InputFrame::engineering) and the sample's own time; writes are accepted
 // and kept (a recording has no valves). A corrupt row stops the replay with IoStatus::bad_input
 // and a message naming the file, line and column; nothing throws out of read().

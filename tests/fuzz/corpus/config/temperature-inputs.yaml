@@ -1,5 +1,5 @@
 # leakd on the CINVESTAV plastic pipeline prototype (Begovich et al. 2012), NI PCI-6014 board.
-# Every value in SI units. ALGORITHM.md §9 gives the provenance of each (paper/derived/chosen).
+# Every value in SI units. docs/algorithm.md "The prototype" gives the provenance of each (paper/derived/chosen).
 
 pipe:
   length_m: 85.0              # Z: equivalent straight length between the sensor pairs (paper)
@@ -81,7 +81,7 @@ detector:
     h_in:  {min: -0.5, max: 7.5, max_step: 1.0, spike_samples: 5, stuck_samples: 85}
     h_out: {min: -0.5, max: 7.5, max_step: 1.0, spike_samples: 5, stuck_samples: 85}
 
-daq:                          # NI PCI-6014 through Comedi (ALGORITHM.md §9); hal/, docs/operations.md
+daq:                          # NI PCI-6014 through Comedi (docs/algorithm.md "The prototype"); hal/, docs/operations.md
   driver: comedi              # comedi | sim | replay
   device: /dev/comedi0
   board: {ai_channels: 16, ao_channels: 2}   # the PCI-6014: 16 AI, 2 AO, 16 bit
@@ -110,7 +110,7 @@ daq:                          # NI PCI-6014 through Comedi (ALGORITHM.md §9); h
     max_consecutive: 10       # failed cycles before the outputs go safe and the device is reopened
 
 daemon:                       # leakd (docs/operations.md): socket, permissions, real-time thread
-  socket: {path: /run/leakd/leakd.sock, mode: "0660", group: leakd}   # CONTRACTS.md §4
+  socket: {path: /run/leakd/leakd.sock, mode: "0660", group: leakd}   # docs/protocol.md
   operator_group: leakd-operators   # may open/close test valves, ack and rearm (and root)
   valve_tests:
     allowed: false            # a site allows them explicitly (the leak tests of the paper)
@@ -129,7 +129,7 @@ daemon:                       # leakd (docs/operations.md): socket, permissions,
   status_period_s: 5.0        # systemd STATUS= line
   log_level: info             # journald under systemd, else stderr; log_file: adds a file
 
-recording:                    # every cycle to CSV (CONTRACTS.md §1 superset, docs/operations.md)
+recording:                    # every cycle to CSV (a superset of docs/recording.md's contract, docs/operations.md)
   enabled: true
   dir: /var/lib/leakd/recordings
   max_file_bytes: 268435456   # a new file past 256 MiB (about a day at 0.118 s)

@@ -1,4 +1,4 @@
-# Robustness of issue 4 (noise x3, white and slow). The template of a sweep: experiment 1 (ALGORITHM.md §10, its
+# Robustness of issue 4 (noise x3, white and slow). The template of a sweep: experiment 1 (docs/algorithm.md "Experiment 1", its
 # operating-point change at 200 s), the leak moved and resized by `leaksim sweep`.
 duration_s: 1200
 seed: 1

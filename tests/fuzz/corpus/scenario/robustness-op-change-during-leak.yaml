@@ -1,4 +1,4 @@
-# Robustness of issue 4 (the operating point changes while the leak is open). The template of a sweep: experiment 1 (ALGORITHM.md §10, its
+# Robustness of issue 4 (the operating point changes while the leak is open). The template of a sweep: experiment 1 (docs/algorithm.md "Experiment 1", its
 # operating-point change at 200 s), the leak moved and resized by `leaksim sweep`.
 duration_s: 1200
 seed: 1

@@ -9,7 +9,7 @@
 
 namespace leakd::common {
 
-/// The Unix socket of CONTRACTS.md §4.
+/// The Unix socket of docs/protocol.md.
 struct SocketConfig {
     std::string path = "/run/leakd/leakd.sock";
     std::uint32_t mode = 0660;  ///< file mode of the socket (YAML: an octal string, "0660")
@@ -23,7 +23,7 @@ struct ValveTestConfig {
     double default_duration_s = 300.0;  ///< when a command gives none
 };
 
-/// The real-time thread (ARCHITECTURE.md "Threads of leakd").
+/// The real-time thread (docs/architecture.md "Threads").
 struct RtConfig {
     int priority = 80;        ///< SCHED_FIFO priority, 1..99
     bool required = false;    ///< refuse to start without SCHED_FIFO and locked memory
@@ -40,7 +40,7 @@ struct RtConfig {
 struct ClientLimits {
     int max_clients = 128;
     std::int64_t max_line_bytes =
-        std::int64_t{64} * 1024;  ///< CONTRACTS.md §4: at most 64 KiB per line
+        std::int64_t{64} * 1024;  ///< docs/protocol.md "Framing": at most 64 KiB per line
     int queue_messages = 1024;    ///< per-client outgoing queue; beyond: dropped
     int socket_buffer_bytes = 0;  ///< SO_SNDBUF of each client's socket; 0: the kernel's default
 };
@@ -57,7 +57,7 @@ struct DaemonConfig {
     std::string log_level = "info";
 };
 
-/// The per-cycle CSV recording (CONTRACTS.md §1, a superset).
+/// The per-cycle CSV recording (a superset of the contract of docs/recording.md).
 struct RecordingConfig {
     bool enabled = true;
     std::string dir = "/var/lib/leakd/recordings";

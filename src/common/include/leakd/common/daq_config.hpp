@@ -1,11 +1,12 @@
 #pragma once
 // The `daq:` section: which driver, which board, which AI channel carries which 4–20 mA signal
 // and how it is scaled, which AO channel drives which valve, NAMUR NE 43 thresholds and the
-// failure policy. Loaded by src/common/src/daq_config.cpp; used by hal/ (ALGORITHM.md §9:
-// NI PCI-6014, sensors through I→V converters, valves through V→I converters).
+// failure policy. Loaded by src/common/src/daq_config.cpp; used by hal/ (docs/algorithm.md "The
+// prototype": NI PCI-6014, sensors through I→V converters, valves through V→I converters).
 //
 // Every key is optional: `daq: {driver: sim}` (or no section at all) gives the defaults below,
-// which describe the prototype (sensor ranges of ALGORITHM.md §9, 250 Ω shunts, ±10 V spans).
+// which describe the prototype (sensor ranges of docs/algorithm.md "The prototype", 250 Ω shunts,
+// ±10 V spans).
 
 #include <array>
 #include <cstdint>
@@ -72,7 +73,8 @@ struct DaqOutputConfig {
 
 /// SimDaq: the simulated plant behind the board, and faults injected into the transfers.
 struct DaqSimConfig {
-    std::string scenario;  ///< scenario YAML (CONTRACTS.md §3), resolved relative to the config
+    std::string scenario;  ///< scenario YAML (docs/configuration.md "Scenario files"), resolved
+                           ///< relative to the config
     // Read errors (IoStatus::failed) injected from cycle `errors_from_cycle` on: every
     // `error_every_n`-th read fails for `error_burst` consecutive reads (0 = no errors).
     std::int64_t error_every_n = 0;
@@ -90,7 +92,7 @@ struct DaqSimConfig {
     double slow_read_s = 0.0;
 };
 
-/// ReplayDaq: a recording (CONTRACTS.md §1) played back.
+/// ReplayDaq: a recording (docs/recording.md) played back.
 struct DaqReplayConfig {
     std::string input;  ///< CSV, resolved relative to the config; leaksim's --input overrides it
 };
@@ -113,7 +115,7 @@ struct DaqConfig {
     bool require_calibration = false;
 
     /// Per signal, in leakd::core::Channel order (q_in, q_out, h_in, h_out). Defaults: AI 0–3,
-    /// 250 Ω, flow 0–6 L/s and head 0–7 m over 4–20 mA (ALGORITHM.md §9).
+    /// 250 Ω, flow 0–6 L/s and head 0–7 m over 4–20 mA (docs/algorithm.md "The prototype").
     std::array<DaqInputConfig, core::channel_count> inputs{{{0, 0.25, 0.0, 0.0, 0.006},
                                                             {1, 0.25, 0.0, 0.0, 0.006},
                                                             {2, 0.25, 0.0, 0.0, 7.0},

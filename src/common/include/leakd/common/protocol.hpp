@@ -1,5 +1,5 @@
 #pragma once
-// The socket protocol of leakd (CONTRACTS.md §4, docs/protocol.md): newline-delimited JSON,
+// The socket protocol of leakd (docs/protocol.md): newline-delimited JSON,
 // shared by leakd (which serves it) and leakctl (which speaks it), so both sides agree on
 // every name. Like gpsd's protocol, every message is an object with a `type`.
 

@@ -1,6 +1,6 @@
 #pragma once
 // The columns of the recording that leakd and `leaksim run --record` write: a superset of the
-// replay CSV of CONTRACTS.md §1 (docs/recording.md lists every column). The engine's inputs are
+// replay CSV of docs/recording.md (which lists every column). The engine's inputs are
 // written with 17 significant digits, so that replaying a recording feeds the engine the very
 // same numbers and gives the same alarms and isolation.
 

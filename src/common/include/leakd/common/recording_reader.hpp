@@ -1,5 +1,5 @@
 #pragma once
-// Streaming reader of the replay/recording CSV of CONTRACTS.md §1: one header line, the
+// Streaming reader of the replay/recording CSV of docs/recording.md: one header line, the
 // required columns t_s,q_in_m3s,q_out_m3s,h_in_m,h_out_m by name in any order (others are
 // ignored), strictly increasing time, the period checked against the configured Δt within
 // 1 %. One row at a time into fixed buffers: a day of samples is never held in memory, and
@@ -53,10 +53,12 @@ class RecordingReader {
     /// The required columns, in the order of RecordingRow.
     static constexpr std::array<const char*, 5> required = {"t_s", "q_in_m3s", "q_out_m3s",
                                                             "h_in_m", "h_out_m"};
-    /// The optional status columns, in channel order (an extension of CONTRACTS.md §1).
+    /// The optional status columns, in channel order (an extension of the contract of
+    /// docs/recording.md).
     static constexpr std::array<const char*, core::channel_count> status_columns = {
         "q_in_status", "q_out_status", "h_in_status", "h_out_status"};
-    /// The optional temperature columns, t_in then t_out (an extension of CONTRACTS.md §1).
+    /// The optional temperature columns, t_in then t_out (an extension of the contract of
+    /// docs/recording.md).
     static constexpr std::array<const char*, 2> temperature_columns = {"t_in_c", "t_out_c"};
     /// Rows read ahead at open to measure the period (intervals = lookahead − 1).
     static constexpr std::size_t lookahead = 11;
@@ -66,7 +68,7 @@ class RecordingReader {
     static constexpr double period_tolerance = 0.01;
 
     /// Opens `path`, reads the header and the first rows, and checks the period against
-    /// `expected_period_s` (CONTRACTS.md §1). Throws RecordingError.
+    /// `expected_period_s` (docs/recording.md). Throws RecordingError.
     RecordingReader(const std::string& path, double expected_period_s);
 
     /// The next row; false at the end of the file. Throws RecordingError for a bad row.

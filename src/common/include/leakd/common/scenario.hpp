@@ -1,5 +1,5 @@
 #pragma once
-// Scenario files (CONTRACTS.md §3) for leaksim and SimDaq, read as strictly as the
+// Scenario files (docs/configuration.md) for leaksim and SimDaq, read as strictly as the
 // configuration: an unknown key, a wrong type, a missing or out-of-range value, times going
 // backwards, a leak beyond the pipe or at a valve that does not exist are ConfigErrors naming
 // file, line, column and key.

@@ -1,8 +1,8 @@
 #pragma once
 // The LDI engine: filters (31), observer (12)–(13), residuals (14), detector (15)–(16),
 // friction adaptation and freezing (21)–(29), isolation (17)–(19) and magnitude (20), composed
-// with the states of ARCHITECTURE.md. step() allocates nothing and takes no locks: every buffer
-// is sized in the constructor.
+// with the states of docs/algorithm.md "States". step() allocates nothing and takes no locks: every
+// buffer is sized in the constructor.
 
 #include <array>
 #include <cstdint>

@@ -1,5 +1,5 @@
 #pragma once
-// Leak position from the steady-state head profile, (17)–(19) (ALGORITHM.md §5).
+// Leak position from the steady-state head profile, docs/algorithm.md (17)–(19).
 // Exactly in steady state z_L = Z·(Q̂² − Qout²)/(Qin² − Qout²); the paper evaluates it with the
 // residuals' autocorrelations in place of their squares.
 

@@ -1,5 +1,6 @@
 #pragma once
-// Physical description of the pipe (ALGORITHM.md §1, §9) and the values derived from it (§2).
+// Physical description of the pipe (docs/algorithm.md (1)–(3), "The prototype") and the values
+// derived from it ((4), (30)).
 
 #include <optional>
 #include <stdexcept>

@@ -46,7 +46,7 @@ class Connection {
     int next_id_ = 1;
 };
 
-/// The socket leakctl uses: --socket, else $LEAKD_SOCKET, else the default of CONTRACTS.md §4.
+/// The socket leakctl uses: --socket, else $LEAKD_SOCKET, else the default of docs/protocol.md.
 std::string socket_path(const std::string& option);
 
 }  // namespace leakd::ctl

@@ -1,7 +1,8 @@
 #pragma once
 // leakd put together: configuration, DAQ (through a factory, so that tests can give it a
 // test double), real-time loop and thread, recorder, logging, systemd and the supervisor;
-// and leakd's command line (CONTRACTS.md §4), shared by the real binary and the tests' one.
+// and leakd's command line (docs/operations.md "leakd"), shared by the real binary and the tests'
+// one.
 
 #include <functional>
 #include <memory>

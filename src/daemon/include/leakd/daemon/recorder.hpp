@@ -1,9 +1,9 @@
 #pragma once
 // The per-cycle CSV recording, written by the supervisor from the snapshots: the columns of
-// common::RecordingFormat (CONTRACTS.md §1 and its superset, shared with leaksim) followed by
-// the daemon's own (cycle, outputs, wake-up latency, skipped periods; docs/operations.md).
-// Buffered in memory, written and fdatasync'ed every flush period (a crash loses at most
-// that much), rotated by size and by age, the oldest files pruned beyond a count.
+// common::RecordingFormat (the contract of docs/recording.md and its superset, shared with leaksim)
+// followed by the daemon's own (cycle, outputs, wake-up latency, skipped periods;
+// docs/operations.md). Buffered in memory, written and fdatasync'ed every flush period (a crash
+// loses at most that much), rotated by size and by age, the oldest files pruned beyond a count.
 
 #include <array>
 #include <cstdint>

@@ -1,5 +1,5 @@
 #pragma once
-// The real-time loop of ARCHITECTURE.md, one cycle:
+// The real-time loop (docs/architecture.md "The cycle"), one cycle:
 //   sleep to the absolute deadline → daq.read → convert (NAMUR) → engine.step → apply pending
 //   commands (valve set points, ack, rearm) → daq.write → push a snapshot → histograms,
 //   heartbeat.

@@ -1,7 +1,7 @@
 #pragma once
 // The simulated pipeline: an independent fine-grid method-of-characteristics model of the pipe
-// (ALGORITHM.md §1; docs/plant.md) with its pump or reservoir, outlet, leaks, leak valves and
-// instruments. It shares no code with the observer in src/core: it is what checks it.
+// (docs/algorithm.md (1)–(2); docs/plant.md) with its pump or reservoir, outlet, leaks, leak valves
+// and instruments. It shares no code with the observer in src/core: it is what checks it.
 //
 //   Plant plant(config, scenario);       // allocates everything, may throw PlantError
 //   plant.advance(0.118);                // real-time safe: whole fine steps, no allocation

@@ -1,9 +1,9 @@
 #pragma once
-// A scenario for the simulated plant (CONTRACTS.md §3): how long, which seed, the pump's set
-// points, the leaks, the sensor faults, the operator's valve commands and the water's
-// temperature. Loaded from YAML by
-// leakd::common::load_scenario (src/common/src/scenario_loader.cpp), which also applies the
-// scenario's `plant:` and `sensors:` overrides to the configured plant.
+// A scenario for the simulated plant (docs/configuration.md "Scenario files"): how long, which
+// seed, the pump's set points, the leaks, the sensor faults, the operator's valve commands and the
+// water's temperature. Loaded from YAML by leakd::common::load_scenario
+// (src/common/src/scenario_loader.cpp), which also applies the scenario's `plant:` and `sensors:`
+// overrides to the configured plant.
 
 #include <cstdint>
 #include <limits>

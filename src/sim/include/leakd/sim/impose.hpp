@@ -52,7 +52,7 @@ struct RealRecording {
     [[nodiscard]] double turn_s() const { return t_s.empty() ? 0.0 : 2.0 * t_s.back(); }
 };
 
-/// Reads a recording of any period (CONTRACTS.md §1; status columns too) and keeps its rows
+/// Reads a recording of any period (docs/recording.md; status columns too) and keeps its rows
 /// with from_s ≤ t_s ≤ to_s (the file's times; absent: from the first, to the last). Throws
 /// common::RecordingError (file, line, column) for a bad file, common::ConfigError with the key
 /// `--from`/`--to` for a crop that keeps fewer than two rows.

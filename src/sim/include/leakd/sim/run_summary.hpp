@@ -1,5 +1,5 @@
 #pragma once
-// The summary of a `leaksim run` or `replay` (CONTRACTS.md §2): printed as one JSON object on
+// The summary of a `leaksim run` or `replay` (docs/leaksim.md): printed as one JSON object on
 // the last line of standard output, and scored against the plant's truth for `run`.
 
 #include <array>
@@ -88,12 +88,12 @@ class SummaryCollector {
     bool any_ = false;
 };
 
-/// Fills the scored fields of CONTRACTS.md §2 from the truth: detection delay (first alarm at
+/// Fills the scored fields of docs/leaksim.md from the truth: detection delay (first alarm at
 /// or after the leak start), position error (estimate − truth), leak-flow error (%), false
 /// alarms (alarms before the first leak started; all of them when there is no leak).
 void score(RunSummary& s, const std::optional<LeakTruthSummary>& truth);
 
-/// The summary as the JSON object of CONTRACTS.md §2 (nulls for what is absent); with
+/// The summary as the JSON object of docs/leaksim.md (nulls for what is absent); with
 /// `imposed` when the run was on imposed data.
 nlohmann::json to_json(const RunSummary& s);
 nlohmann::json to_json(const ImposedSource& s);

@@ -29,7 +29,7 @@ struct RunOptions {
 RunSummary run_scenario(const common::Config& config, const plant::Scenario& scenario,
                         const RunOptions& options);
 
-/// Runs the detector on a recording (CONTRACTS.md §1). Throws common::RecordingError (with the
+/// Runs the detector on a recording (docs/recording.md). Throws common::RecordingError (with the
 /// line and column) when the file is bad.
 RunSummary run_replay(const common::Config& config, const std::string& input_csv,
                       const RunOptions& options);
