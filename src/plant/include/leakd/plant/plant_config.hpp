@@ -42,8 +42,7 @@ struct PipeSpec {
     double bulk_modulus_pa = 2.2e9;         ///< K of the water
     double gravity_ms2 = 9.81;              ///< g
     double kinematic_viscosity_m2s = 1e-6;  ///< ν
-    std::optional<double>
-        wave_speed_ms;  ///< b; absent: docs/algorithm.md (3) from the values above
+    std::optional<double> wave_speed_ms;    ///< b; absent: from the above by docs/algorithm.md (3)
 };
 
 /// Quasi-steady friction, evaluated on every reach from its own flow.
