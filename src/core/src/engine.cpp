@@ -73,7 +73,8 @@ void Engine::restart_after_fault(const Sample& s) {
     filters_[1].reset(s.q_out_m3s);
     filters_[2].reset(s.h_in_m);
     filters_[3].reset(s.h_out_m);
-    // The observer restarts from the steady state of this sample (§3), with the friction in use.
+    // The observer restarts from the steady state of this sample (docs/algorithm.md (12)–(13)),
+    // with the friction in use.
     observer_.initialise_steady(
         s.h_in_m, s.h_out_m,
         frozen_ && use_law_ ? law_ : FrictionLaw::constant_f(friction_in_use()));

@@ -81,7 +81,7 @@ void MocObserver::advance(double h_in, double h_out, const FrictionAt& friction_
     h_next_[0] = h_in;
     q_next_[0] = q_[1] - ca * (h_[1] - h_in) - loss_here;
 
-    // Interior nodes: both characteristics (§2).
+    // Interior nodes: both characteristics (docs/algorithm.md "Discretisation").
     for (int d = 1; d < n_; ++d) {
         const double loss_next = loss(d + 1);
         h_next_[d] =

@@ -44,7 +44,8 @@ TEST_P(SteadyConvergence, ConvergesToDarcyWeisbachFlow) {
 INSTANTIATE_TEST_SUITE_P(Reaches, SteadyConvergence, testing::Values(2, 3, 10, 100));
 
 TEST(MocObserver, SteadyInitialStateIsAFixedPoint) {
-    // §2: the discrete scheme is exactly Darcy–Weisbach on every reach: no steady-state error.
+    // docs/algorithm.md "Discretisation": the discrete scheme is exactly Darcy–Weisbach on every
+    // reach: no steady-state error.
     for (int n : {2, 3, 10, 100}) {
         const auto pipe = leakd::test::prototype_pipe();
         MocObserver obs(derive_pipe(pipe, n, 85.0 / (n * 360.3543)));
@@ -59,7 +60,8 @@ TEST(MocObserver, SteadyInitialStateIsAFixedPoint) {
 }
 
 TEST(MocObserver, InterleavedSubGridsCarryNoRipple) {
-    // §2 pitfall: with both sub-grids initialised alike the estimate has no period-2Δt ripple.
+    // docs/algorithm.md "Discretisation": with both sub-grids initialised alike the estimate has no
+    // period-2Δt ripple.
     const auto pipe = leakd::test::prototype_pipe();
     MocObserver obs(derive_pipe(pipe, 2, 0.11794));
     obs.initialise_steady(5.0, 2.0, FrictionLaw::constant_f(0.021));

@@ -26,8 +26,8 @@ class MocObserver {
     explicit MocObserver(const DerivedPipe& pipe);
 
     /// Sets the state to the Darcy–Weisbach steady state for the given end heads: the same flow
-    /// at every node, heads linear between the ends (§3). With a flow-dependent law the flow is
-    /// found by fixed-point iteration. Both interleaved sub-grids get the same state (§2 pitfall).
+    /// at every node, heads linear (docs/algorithm.md (12)–(13)); with a flow-dependent law, by
+    /// fixed-point iteration. Both interleaved sub-grids alike (docs/algorithm.md (5)–(7)).
     void initialise_steady(double h_in, double h_out, const FrictionLaw& law);
 
     /// Steady flow through the whole pipe for the given head drop (Darcy–Weisbach, any law).
