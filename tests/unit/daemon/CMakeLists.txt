@@ -8,6 +8,7 @@ leakd_add_test(test_daemon
     test_valve_control.cpp
     test_rt_loop.cpp
     test_recorder.cpp
+    test_event_loop.cpp
   LIBS leakd_daemon leakd_ctl yaml-cpp)
 
 # Its own binary: it replaces the global operator new (and malloc) to count allocations.
