@@ -13,8 +13,9 @@ namespace {
 std::unique_ptr<Daq> create(const common::Config& config) {
     const auto& s = config.daq.settings<SimSettings>();
     if (s.scenario.empty())
-        throw common::ConfigError({config.path, 0, 0}, "daq.sim.scenario",
-                                  "the sim driver needs a scenario (CONTRACTS.md 3)");
+        throw common::ConfigError(
+            {config.path, 0, 0}, "daq.sim.scenario",
+            "the sim driver needs a scenario (docs/configuration.md, scenario files)");
     auto scenario = common::load_scenario(s.scenario, config);
     const auto plant = config.plant ? *config.plant : common::configured_plant(config);
     return std::make_unique<SimDaq>(config.daq, plant, std::move(scenario),

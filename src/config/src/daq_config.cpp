@@ -1,6 +1,6 @@
 // The `daq:` section: driver, board, channel map, 4–20 mA scaling, NAMUR NE 43 thresholds,
-// valve outputs and the failure policy (hal/ uses it; ALGORITHM.md §9 gives the hardware).
-// Each driver's own keys are read by the driver's registered reader (daq_drivers.hpp).
+// valve outputs and the failure policy (hal/ uses it; docs/algorithm.md "The prototype" gives the
+// hardware). Each driver's own keys are read by the driver's registered reader (daq_drivers.hpp).
 
 #include "leakd/config/daq_config.hpp"
 

@@ -1,5 +1,6 @@
-// leakd: the real-time leak detection daemon (ARCHITECTURE.md, CONTRACTS.md §4), on the drivers
-// it is linked with (leakd_register_drivers in src/daemon/CMakeLists.txt).
+// leakd: the real-time leak detection daemon (docs/architecture.md; its command line:
+// docs/operations.md "leakd"), on the drivers it is linked with (leakd_register_drivers in
+// src/daemon/CMakeLists.txt).
 
 #include "leakd/daemon/daemon.hpp"
 #include "leakd/hal/driver_registry.hpp"

@@ -8,6 +8,7 @@ leakd_add_test(test_daemon
     test_valve_control.cpp
     test_rt_loop.cpp
     test_recorder.cpp
+    test_event_loop.cpp
   LIBS leakd_daemon leakd_ctl yaml-cpp)
 
 # The cycle alone links neither the daemon nor its sockets (leaksim runs it too).

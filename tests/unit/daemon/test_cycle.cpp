@@ -9,9 +9,9 @@
 #include <gtest/gtest.h>
 
 #include "leakd/config/config.hpp"
-#include "leakd/scenario/scenario.hpp"
 #include "leakd/daemon/cycle.hpp"
 #include "leakd/hal/sim_daq.hpp"
+#include "leakd/scenario/scenario.hpp"
 
 using namespace leakd;
 using testing::HasSubstr;

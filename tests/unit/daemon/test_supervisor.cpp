@@ -113,6 +113,17 @@ TEST(Supervisor, TheValveWorkflowOnTheTestDouble) {
     (void)c.line();
     // Too early: the warm-up is not over (or already over on a fast machine).
     ASSERT_TRUE(wait_state(c, "MONITORING"));
+    // The leak is opened once the learnt threshold is in use (about 3 minutes of plant time):
+    // against the conservative default (Φ of a 10 % leak) it would raise no alarm. The
+    // simulated clock does not wait for commands, so on a slow run (TSan) the command would
+    // otherwise land within the first seconds of plant time.
+    ASSERT_TRUE(test::eventually(
+        [&] {
+            const json st = status_of(c);
+            const json a = st.value("detector", json::object()).value("threshold", json());
+            return a.is_number() && a.get<double>() > -1e-7;
+        },
+        120.0));
     ASSERT_EQ(c.request(R"({"cmd":"subscribe","topics":["alarm","valve","state"],"id":0})")["ok"],
               true);
     json r =

@@ -11,8 +11,8 @@ namespace leakd::hal {
 struct ReplaySettings {
     static constexpr const char* driver = "replay";
 
-    /// The recording (CONTRACTS.md §1), resolved relative to the config; leaksim's --input
-    /// overrides it.
+    /// The recording (docs/recording.md "The contract"), resolved relative to the config; leaksim's
+    /// --input overrides it.
     std::string input;
 };
 

@@ -12,7 +12,8 @@ namespace leakd::hal {
 struct SimSettings {
     static constexpr const char* driver = "sim";
 
-    std::string scenario;  ///< scenario YAML (CONTRACTS.md §3), resolved relative to the config
+    std::string scenario;  ///< scenario YAML (docs/configuration.md "Scenario files"), relative to
+                           ///< the config
     // Read errors (IoStatus::failed) injected from cycle `errors_from_cycle` on: every
     // `error_every_n`-th read fails for `error_burst` consecutive reads (0 = no errors).
     std::int64_t error_every_n = 0;

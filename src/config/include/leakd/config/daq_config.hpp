@@ -1,13 +1,14 @@
 #pragma once
 // The `daq:` section: which driver, which board, which AI channel carries which 4–20 mA signal
 // and how it is scaled, which AO channel drives which valve, NAMUR NE 43 thresholds and the
-// failure policy. Loaded by src/config/src/daq_config.cpp; used by hal/ (ALGORITHM.md §9:
-// NI PCI-6014, sensors through I→V converters, valves through V→I converters). The keys of
-// one driver (comedi's device, sim's scenario, ...) are its own: hal/<driver>/ reads them into
+// failure policy. Loaded by src/config/src/daq_config.cpp; used by hal/ (docs/algorithm.md "The
+// prototype": NI PCI-6014, sensors through I→V converters, valves through V→I converters). The keys
+// of one driver (comedi's device, sim's scenario, ...) are its own: hal/<driver>/ reads them into
 // DaqConfig::driver_settings (daq_drivers.hpp).
 //
 // Every key is optional: `daq: {driver: sim}` (or no section at all) gives the defaults below,
-// which describe the prototype (sensor ranges of ALGORITHM.md §9, 250 Ω shunts, ±10 V spans).
+// which describe the prototype (sensor ranges of docs/algorithm.md "The prototype", 250 Ω shunts,
+// ±10 V spans).
 
 #include <any>
 #include <array>
@@ -82,7 +83,7 @@ struct DaqConfig {
     AnalogReference ao_aref = AnalogReference::ground;
 
     /// Per signal, in leakd::core::Channel order (q_in, q_out, h_in, h_out). Defaults: AI 0–3,
-    /// 250 Ω, flow 0–6 L/s and head 0–7 m over 4–20 mA (ALGORITHM.md §9).
+    /// 250 Ω, flow 0–6 L/s and head 0–7 m over 4–20 mA (docs/algorithm.md "The prototype").
     std::array<DaqInputConfig, core::channel_count> inputs{{{0, 0.25, 0.0, 0.0, 0.006},
                                                             {1, 0.25, 0.0, 0.0, 0.006},
                                                             {2, 0.25, 0.0, 0.0, 7.0},
