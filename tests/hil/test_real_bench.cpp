@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "leakd/common/config.hpp"
+#include "leakd/config/config.hpp"
 #include "leakd/core/engine_config.hpp"
 #include "leakd/sim/scenario_run.hpp"
 

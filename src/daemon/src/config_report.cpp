@@ -1,11 +1,13 @@
 // What `leakd --check-config` prints: the values derived from the configuration (N, b, Δt,
-// Ca, ALGORITHM.md §1–2) and the channel map, so that a site can check them before starting.
+// Ca, docs/algorithm.md (1)–(7), (30)) and the channel map, so that a site can check them before
+// starting.
 
 #include <cstdio>
 #include <string>
 
 #include "leakd/core/engine_config.hpp"
 #include "leakd/daemon/daemon.hpp"
+#include "leakd/hal/driver_registry.hpp"
 #include "leakd/hal/valve_outputs.hpp"
 
 namespace leakd::daemon {
@@ -28,7 +30,7 @@ std::string g(double v) {
 
 std::string describe_config(const common::Config& c) {
     const core::DerivedPipe p = core::validate(c.engine);
-    std::string out = c.path + ": valid\n\npipe and model (ALGORITHM.md 1-2)\n";
+    std::string out = c.path + ": valid\n\npipe and model (docs/algorithm.md (1)-(7), (30))\n";
     out += line("  Z   = %g m (equivalent length), D = %g m, A = %.6g m2", p.length_m, p.diameter_m,
                 p.area_m2);
     out += line("  b   = %.6g m/s (%s)", p.wave_speed_ms,
@@ -48,9 +50,7 @@ std::string describe_config(const common::Config& c) {
                 c.engine.startup_s);
 
     const auto& d = c.daq;
-    out += line("\nchannel map (driver %s%s%s)", common::driver_name(d.driver),
-                d.driver == common::DaqDriver::comedi ? ", device " : "",
-                d.driver == common::DaqDriver::comedi ? d.device.c_str() : "");
+    out += line("\nchannel map (driver %s%s)", d.driver.c_str(), hal::describe_driver(c).c_str());
     out += line("  %-6s %-4s %-12s %-14s %-14s", "input", "AI", "I->V", "at 4 mA", "at 20 mA");
     for (std::size_t i = 0; i < core::channel_count; ++i) {
         const auto ch = static_cast<core::Channel>(i);

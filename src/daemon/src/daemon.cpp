@@ -8,13 +8,12 @@
 
 #include <spdlog/spdlog.h>
 
-#include "leakd/common/config_error.hpp"
+#include "leakd/config/config_error.hpp"
 #include "leakd/daemon/logging.hpp"
-#include "leakd/daemon/recorder.hpp"
 #include "leakd/daemon/rt_loop.hpp"
 #include "leakd/daemon/rt_thread.hpp"
 #include "leakd/daemon/supervisor.hpp"
-#include "leakd/daemon/systemd_notifier.hpp"
+#include "leakd/hal/driver_registry.hpp"
 
 namespace leakd::daemon {
 
@@ -60,12 +59,19 @@ int Daemon::run() {
     const Overrides overrides{options_.socket_path, options_.record_dir, options_.set};
     apply_overrides(config, overrides);
     if (options_.no_record) config.recording.enabled = false;
-    if (options_.scenario) config.daq.sim.scenario = *options_.scenario;
+    if (options_.scenario) {
+        const hal::Driver* sim = hal::find_driver("sim");
+        if (!sim || !sim->set_input) {
+            std::fprintf(stderr, "leakd: --scenario: the sim driver is not linked into leakd\n");
+            return 2;
+        }
+        sim->set_input(config, *options_.scenario);
+    }
 
     auto tap = std::make_shared<LogTap>();
     Logging logging(config.daemon, tap);
     spdlog::info("leakd {} starting: config {}, driver {}, period {} s{}", LEAKD_VERSION,
-                 config.path, common::driver_name(config.daq.driver), config.engine.sample_period_s,
+                 config.path, config.daq.driver, config.engine.sample_period_s,
                  options_.simulated_clock ? ", simulated clock"
                  : options_.time_scale != 1.0
                      ? ", time scale x" + std::to_string(options_.time_scale)
@@ -98,17 +104,9 @@ int Daemon::run() {
     }
     spdlog::info("DAQ ({}) configured; outputs at their safe values", daq->driver());
 
-    std::vector<std::string> valves;
-    for (std::size_t i = 0; i < loop->outputs().count(); ++i)
-        valves.push_back(loop->outputs().output(i).valve);
-    Recorder recorder(config.recording, valves, config.daq.measures_temperature());
-    SystemdNotifier notifier;
-    Supervisor supervisor(config, overrides, *loop, *daq, recorder, logging, tap, notifier,
-                          control_fd_);
+    Supervisor supervisor(config, overrides, *loop, *daq, logging, control_fd_);
     try {
-        recorder.open();
-        if (recorder.enabled()) spdlog::info("recording to {}", recorder.path());
-        supervisor.open_socket();
+        supervisor.open();
     } catch (const std::exception& e) {
         spdlog::critical("{}", e.what());
         daq->deactivate(loop->outputs().safe());

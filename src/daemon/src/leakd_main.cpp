@@ -1,11 +1,11 @@
-// leakd's command line (CONTRACTS.md §4 and the extensions of docs/operations.md).
+// leakd's command line (docs/operations.md "leakd").
 
 #include <cstdio>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
-#include "leakd/common/config_error.hpp"
+#include "leakd/config/config_error.hpp"
 #include "leakd/daemon/daemon.hpp"
 
 namespace leakd::daemon {

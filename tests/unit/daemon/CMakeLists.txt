@@ -8,7 +8,11 @@ leakd_add_test(test_daemon
     test_valve_control.cpp
     test_rt_loop.cpp
     test_recorder.cpp
+    test_event_loop.cpp
   LIBS leakd_daemon leakd_ctl yaml-cpp)
+
+# The cycle alone links neither the daemon nor its sockets (leaksim runs it too).
+leakd_add_test(test_cycle SOURCES test_cycle.cpp LIBS leakd_cycle leakd_hal_sim leakd_scenario)
 
 # Its own binary: it replaces the global operator new (and malloc) to count allocations.
 leakd_add_test(test_rt_allocation SOURCES test_rt_allocation.cpp LIBS leakd_daemon)
@@ -18,7 +22,8 @@ target_compile_options(test_rt_allocation PRIVATE -Wno-mismatched-new-delete)
 target_include_directories(test_rt_allocation PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 
 # Its own binary: it forks and installs a seccomp filter in the child.
-leakd_add_test(test_rt_syscalls SOURCES test_rt_syscalls.cpp LIBS leakd_daemon leakd_hal_sim)
+leakd_add_test(test_rt_syscalls SOURCES test_rt_syscalls.cpp LIBS leakd_daemon leakd_hal_sim
+               leakd_scenario)
 
 # leakd in-process on the test double: the socket, its abuse, credentials, reload, systemd.
 # Serial: the abuse test asserts that no deadline is missed on the real clock.

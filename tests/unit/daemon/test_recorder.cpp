@@ -1,4 +1,4 @@
-// The recording: CONTRACTS.md §1's columns and the superset, rotation, flushing, reopening,
+// The recording: docs/recording.md's columns and the superset, rotation, flushing, reopening,
 // and that it reads back through the replay reader.
 
 #include <cmath>
@@ -7,8 +7,8 @@
 #include <gtest/gtest.h>
 
 #include "daemon_test_support.hpp"
-#include "leakd/common/recording_reader.hpp"
 #include "leakd/daemon/recorder.hpp"
+#include "leakd/recording/recording_reader.hpp"
 
 using namespace leakd;
 

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "leakd/common/protocol.hpp"
+#include "leakd/protocol/protocol.hpp"
 
 namespace leakd::ctl {
 
@@ -46,7 +46,7 @@ class Connection {
     int next_id_ = 1;
 };
 
-/// The socket leakctl uses: --socket, else $LEAKD_SOCKET, else the default of CONTRACTS.md §4.
+/// The socket leakctl uses: --socket, else $LEAKD_SOCKET, else the default of docs/protocol.md.
 std::string socket_path(const std::string& option);
 
 }  // namespace leakd::ctl

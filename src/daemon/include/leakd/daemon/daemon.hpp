@@ -1,7 +1,8 @@
 #pragma once
 // leakd put together: configuration, DAQ (through a factory, so that tests can give it a
 // test double), real-time loop and thread, recorder, logging, systemd and the supervisor;
-// and leakd's command line (CONTRACTS.md §4), shared by the real binary and the tests' one.
+// and leakd's command line (docs/operations.md "leakd"), shared by the real binary and the tests'
+// one.
 
 #include <functional>
 #include <memory>
@@ -9,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "leakd/common/config.hpp"
+#include "leakd/config/config.hpp"
 #include "leakd/hal/daq.hpp"
 
 namespace leakd::daemon {

@@ -1,18 +1,18 @@
 #pragma once
 // The per-cycle CSV recording, written by the supervisor from the snapshots: the columns of
-// common::RecordingFormat (CONTRACTS.md §1 and its superset, shared with leaksim) followed by
-// the daemon's own (cycle, outputs, wake-up latency, skipped periods; docs/operations.md).
-// Buffered in memory, written and fdatasync'ed every flush period (a crash loses at most
-// that much), rotated by size and by age, the oldest files pruned beyond a count.
+// common::RecordingFormat (the contract of docs/recording.md and its superset, shared with leaksim)
+// followed by the daemon's own (cycle, outputs, wake-up latency, skipped periods;
+// docs/operations.md). Buffered in memory, written and fdatasync'ed every flush period (a crash
+// loses at most that much), rotated by size and by age, the oldest files pruned beyond a count.
 
 #include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "leakd/common/daemon_config.hpp"
-#include "leakd/common/recording_format.hpp"
+#include "leakd/config/daemon_config.hpp"
 #include "leakd/daemon/snapshot.hpp"
+#include "leakd/recording/recording_format.hpp"
 
 namespace leakd::daemon {
 

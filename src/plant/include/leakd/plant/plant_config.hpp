@@ -1,7 +1,7 @@
 #pragma once
 // Everything the simulated plant needs, as plain values in SI units: the pipe as the plant sees
 // it, its boundaries, leak valves, friction law, sensor models and the DAQ's encoding. Loaded
-// from the `plant:` section of the configuration (src/common/src/plant_config.cpp); the member
+// from the `plant:` section of the configuration (src/config/src/plant_config.cpp); the member
 // initialisers are the prototype's values (docs/plant.md says how each was chosen) so that a
 // configuration need only state what differs.
 
@@ -42,7 +42,7 @@ struct PipeSpec {
     double bulk_modulus_pa = 2.2e9;         ///< K of the water
     double gravity_ms2 = 9.81;              ///< g
     double kinematic_viscosity_m2s = 1e-6;  ///< ν
-    std::optional<double> wave_speed_ms;    ///< b; absent: ALGORITHM.md (3) from the values above
+    std::optional<double> wave_speed_ms;    ///< b; absent: from the above by docs/algorithm.md (3)
 };
 
 /// Quasi-steady friction, evaluated on every reach from its own flow.

@@ -5,7 +5,7 @@
 #include <functional>
 #include <string>
 
-#include "leakd/common/config.hpp"
+#include "leakd/config/config.hpp"
 #include "leakd/hal/daq.hpp"
 #include "leakd/plant/plant.hpp"
 #include "leakd/plant/scenario.hpp"
@@ -22,6 +22,9 @@ struct RunOptions {
     std::function<void(const core::Estimate&)> on_estimate;
     /// A replay: the samples it will have, for `progress` (0: unknown, no progress).
     long expected_samples = 0;
+    /// A replay: stop after this many cycles (0: when the Daq is exhausted), for a driver that
+    /// never runs out (leaksim replay --driver comedi or sim).
+    long max_cycles = 0;
 };
 
 /// Runs the detector against the plant for the scenario's duration, applying its valve
@@ -29,7 +32,7 @@ struct RunOptions {
 RunSummary run_scenario(const common::Config& config, const plant::Scenario& scenario,
                         const RunOptions& options);
 
-/// Runs the detector on a recording (CONTRACTS.md §1). Throws common::RecordingError (with the
+/// Runs the detector on a recording (docs/recording.md). Throws common::RecordingError (with the
 /// line and column) when the file is bad.
 RunSummary run_replay(const common::Config& config, const std::string& input_csv,
                       const RunOptions& options);
