@@ -982,6 +982,10 @@ TEST_F(SocketAbuseAtThePlantsPeriod,
     // what is freed until it is full. Only a gross leak is visible through it; LeakSanitizer
     // checks leakd's exit instead (TearDown: exit code 0).
     constexpr long bound_kb = 400 * 1024, later_rounds_kb = 400 * 1024;
+#elif defined(__SANITIZE_THREAD__)
+    // ThreadSanitizer shadows each touched byte of the application with 4 and its allocator
+    // reuses freed memory late: the plain bounds, 4 times over.
+    constexpr long bound_kb = 64 * 1024, later_rounds_kb = 8 * 1024;
 #else
     constexpr long bound_kb = 16 * 1024, later_rounds_kb = 2 * 1024;
 #endif
