@@ -20,7 +20,9 @@ execute_process(COMMAND ${NM} -C --defined-only "${BINARY}" OUTPUT_VARIABLE symb
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "${NM} failed on ${BINARY}")
 endif()
-string(REGEX MATCH "[^\n]*(${SYMBOLS})[^\n]*" hit "${symbols}")
+# The symbol alone: a pattern that also takes its whole line backtracks over every line of a
+# sanitizer build's symbol table (minutes), where this one scan takes a second.
+string(REGEX MATCH "${SYMBOLS}" hit "${symbols}")
 if(hit)
   message(FATAL_ERROR "${BINARY} holds code it should not link: ${hit}")
 endif()
