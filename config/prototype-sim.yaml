@@ -32,7 +32,7 @@ detector:
   filter_alpha: 0.95          # alpha of (31)
   startup_s: 60.0             # observer and friction warm-up, no alarm
   fault_recovery_s: 30.0      # warm-up after a failed signal is good again
-  max_gap_samples: 8          # this many failed samples in a row (about 1 s: a meter's spike) are bridged, not a fault
+  max_gap_samples: 12         # this many failed samples in a row are bridged, not a fault: a real meter's spike and its tail last up to 1.2 s (tests/data/whut-bench)
   learning:                   # beyond the paper: learnt while MONITORING, frozen at the alarm
     enabled: true             # false (and friction_law scalar, isolation exact): the paper's scheme
     time_constant_s: 3600.0   # exponential window of the leak-free statistics (a plain mean for the first hour)

@@ -78,8 +78,9 @@ TEST(LeakFreeDay, NoAlarmWithThreeTimesTheNoise) {
 // within 1.0 m and 30 s, 1 % within 2.0 m and 60 s, every leak found, no false alarm.
 struct Instruments {
     const char* scenario;
-    bool temperatures;  ///< the inlet and outlet temperatures measured (daq.inputs.t_in, t_out)
-    bool coverage;      ///< the 95 % interval covers the truth (90 % of the report's cases)
+    bool temperatures;     ///< the inlet and outlet temperatures measured (daq.inputs.t_in, t_out)
+    bool coverage;         ///< the 95 % interval covers the truth (90 % of the report's cases)
+    bool accuracy = true;  ///< the position and delay targets hold (not yet on all variants)
 };
 
 void PrintTo(const Instruments& i, std::ostream* os) {
@@ -102,10 +103,10 @@ TEST_P(RealInstruments, TwoAndOnePercentLeaksAtThreePositions) {
         SCOPED_TRACE(g.leak + " at " + std::to_string(g.position_m) + " m");
         EXPECT_EQ(g.false_alarms(), 0);
         EXPECT_EQ(g.detected(), static_cast<int>(g.runs.size()));
-        if (g.leak == "2%") {
+        if (p.accuracy && g.leak == "2%") {
             EXPECT_LE(g.mean_abs_error(), 1.0);
             EXPECT_LE(g.max_delay(), 30.0);
-        } else {
+        } else if (p.accuracy) {
             EXPECT_LE(g.mean_abs_error(), 2.0);
             EXPECT_LE(g.max_delay(), 60.0);
         }
@@ -125,7 +126,10 @@ INSTANTIATE_TEST_SUITE_P(
                     Instruments{"config/scenarios/instruments/quantised.yaml", false, true},
                     Instruments{"config/scenarios/instruments/held.yaml", false, true},
                     Instruments{"config/scenarios/instruments/damped-meters.yaml", false, true},
-                    Instruments{"config/scenarios/instruments/warming.yaml", true, true}));
+                    Instruments{"config/scenarios/instruments/warming.yaml", true, true},
+                    // Not within the position targets (the warming without temperatures:
+                    // docs/accuracy.md §5), but its interval must say so.
+                    Instruments{"config/scenarios/instruments/combined.yaml", false, true, false}));
 
 class LeakFreeInstruments : public testing::TestWithParam<Instruments> {};
 

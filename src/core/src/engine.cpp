@@ -110,7 +110,7 @@ Estimate Engine::step(const Sample& s) {
         held.t_s = s.t_s;
         for (std::size_t i = 0; i < channel_count; ++i) {
             const auto c = static_cast<Channel>(i);
-            if (e.status[i] == ChannelStatus::ok) held.set(c, s.value(c));
+            held.set(c, e.status[i] == ChannelStatus::ok ? s.value(c) : bridge_value(i));
         }
         in = &held;
         e.events |= event::gap_bridged;
@@ -122,6 +122,7 @@ Estimate Engine::step(const Sample& s) {
             state_ = EngineState::fault;
             e.events |= event::fault_begin;
             learner_.flush_delay();  // no leak-free statistics bridge a fault
+            recent_count_ = 0;       // nor do the values before it
             steadiness_.interrupt();
             steady_.interrupt();
         }
@@ -135,6 +136,10 @@ Estimate Engine::step(const Sample& s) {
             gap_run_ = 0;
             last_good_ = s;
             have_good_ = true;
+            for (std::size_t i = 0; i < channel_count; ++i)
+                recent_good_[i][recent_count_ % bridge_median_samples] =
+                    s.value(static_cast<Channel>(i));
+            ++recent_count_;
             head_resolution_[0].add(s.h_in_m);
             head_resolution_[1].add(s.h_out_m);
         }
@@ -369,6 +374,7 @@ void Engine::raise_alarm(double t_s) {
             learnt && config_.learn_flow_offset ? learnt_.flow_offset_std : 0.0;
         steady_.start(use_law_ ? law_ : FrictionLaw::constant_f(friction_frozen_), flow_offset(),
                       rel, offset_std);
+        if (learnt) steady_.set_uncertainty_dof(learnt_.level_dof, learnt_.offset_dof);
     }
     state_ = EngineState::leak;
     isolate_from_ = k_ + settle_samples_;
@@ -453,6 +459,15 @@ bool Engine::acknowledge() {
     acknowledged_ = true;
     pending_events_ |= event::acknowledged;
     return true;
+}
+
+double Engine::bridge_value(std::size_t channel) const {
+    const std::size_t n = std::min(recent_count_, bridge_median_samples);
+    if (n == 0) return last_good_.value(static_cast<Channel>(channel));
+    std::array<double, bridge_median_samples> v = recent_good_[channel];
+    const auto mid = v.begin() + static_cast<std::ptrdiff_t>(n / 2);
+    std::nth_element(v.begin(), mid, v.begin() + static_cast<std::ptrdiff_t>(n));
+    return *mid;
 }
 
 bool Engine::rearm() {

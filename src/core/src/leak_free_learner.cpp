@@ -3,6 +3,19 @@
 #include <algorithm>
 
 namespace leakd::core {
+namespace {
+
+/// A drifting filter's R comes from the changes of its batch values two batches apart once
+/// there are two such changes, from their spread (batches − 1 degrees of freedom) before. The
+/// changes overlap (y_b − y_{b−2} and y_{b+2} − y_b share y_b: correlation −1/2), so k of
+/// them carry about 2k/3 degrees of freedom (the variance of their mean square is 3/2 times
+/// that of k independent ones).
+double variance_dof(std::size_t batches) {
+    const auto b = static_cast<double>(batches);
+    return std::max(1.0, batches > 3 ? 2.0 * (b - 2.0) / 3.0 : b - 1.0);
+}
+
+}  // namespace
 
 LeakFreeLearner::LeakFreeLearner(const LearnerParams& p)
     : p_(p),
@@ -55,10 +68,12 @@ void LeakFreeLearner::add(const LearnerInput& in, const SteadinessDetector& stea
     // differ, and the steady-state equation does not hold.
     if (!steadiness.steady(x.block)) {
         level_.interrupt();
+        offset_drift_.interrupt();
         return;
     }
     offset_.add(x.q_in - x.q_out,
                 std::max(weight_, 1.0 / static_cast<double>(offset_.count() + 1)));
+    offset_drift_.add(x.t_s, x.q_in - x.q_out);
     const double q = 0.5 * (x.q_in + x.q_out);
     // The friction the law is learnt from: that of the steady-state equation, or f̂ when the
     // equation's constants are not given.
@@ -94,12 +109,11 @@ bool LeakFreeLearner::offset_valid() const {
 }
 
 double LeakFreeLearner::offset_now() const {
-    // The drifting filter follows δ only when it has found a drift (a finite memory); on a
-    // stable pipe the mean of every steady sample is the better estimate (no data lost at the
-    // batches' edges).
-    return offset_drift_.batches() >= 2 && offset_drift_.memory_batches() > 0.0
-               ? offset_drift_.level()
-               : offset_.mean();
+    // The mean of every steady sample; the drifting filter gives only δ's uncertainty. Its
+    // likeliest memory wanders on white noise (docs/algorithm.md, "Learning: the level's
+    // drift"), and following its level whenever that memory was finite moved the 10 km line's
+    // 1 % leaks by up to 127 m instead of 91 m (3 seeds) for no gain on the real recordings.
+    return offset_.mean();
 }
 
 void LeakFreeLearner::flush_delay() {
@@ -142,9 +156,11 @@ LearntState LeakFreeLearner::state() const {
     // wanders: real meters' by a few tenths of a per cent in minutes); before, the mean of the
     // steady samples with the spread of (Qin − Qout) over the independent batches behind it.
     s.flow_offset = offset_now();
-    s.flow_offset_std =
-        offset_.stddev() / std::sqrt(std::max(1.0, offset_s / std::max(p_.level_batch_s, 1e-9)));
+    const double offset_batches = offset_s / std::max(p_.level_batch_s, 1e-9);
+    s.flow_offset_std = offset_.stddev() / std::sqrt(std::max(1.0, offset_batches));
+    s.offset_dof = std::max(1.0, offset_batches - 1.0);
     if (offset_drift_.batches() >= 2) {
+        s.offset_dof = variance_dof(offset_drift_.batches());
         s.flow_offset_std = std::max(s.flow_offset_std,
                                      std::sqrt(offset_drift_.variance(offset_drift_.last_time())));
         s.flow_offset_drift = offset_drift_.drift();
@@ -158,7 +174,11 @@ LearntState LeakFreeLearner::state() const {
     // samples (or of f̂ when there are none), with their spread as its uncertainty.
     const EwStat& samples = level_mean_.count() ? level_mean_ : friction_;
     double level = 0.0, var = 0.0;
+    s.level_dof = std::max(1.0, static_cast<double>(samples.count()) * p_.sample_period_s /
+                                        std::max(p_.level_batch_s, 1e-9) -
+                                    1.0);
     if (level_.valid()) {
+        s.level_dof = variance_dof(level_.batches());
         level = level_.level();
         var = level_.variance(level_.last_time());
         s.level_forecast = level_.forecast();

@@ -27,6 +27,7 @@ void SteadyStateIsolator::start(const FrictionLaw& law, double flow_offset_m3s,
     level_factor_ = 1.0;
     head_bias_ = 0.0;
     offset_std_ = offset_std_m3s;
+    level_dof_ = offset_dof_ = std::numeric_limits<double>::infinity();
     active_ = true;
     pending_ = {};
     seg_ = {};
@@ -124,6 +125,21 @@ double SteadyStateIsolator::position() const {
     return (s.ah - p_.length_m * s.af) / s.aa;
 }
 
+namespace {
+
+/// Student's t for a fractional number of degrees of freedom (an effective one), linear
+/// between the integers; 1.96 for an infinite one.
+double t975_of(double dof) {
+    if (!(dof < 1e6)) return 1.96;
+    const double d = std::max(1.0, dof);
+    const double lo = std::floor(d);
+    const double t_lo = student_t975(static_cast<std::size_t>(lo));
+    const double t_hi = student_t975(static_cast<std::size_t>(lo) + 1);
+    return t_lo + (d - lo) * (t_hi - t_lo);
+}
+
+}  // namespace
+
 double SteadyStateIsolator::ci95() const {
     const Sums s = sums();
     if (!(s.aa > 0.0)) return std::numeric_limits<double>::quiet_NaN();
@@ -145,8 +161,9 @@ double SteadyStateIsolator::ci95() const {
     const double a_rms = used_ > 0 ? std::sqrt(s.aa / static_cast<double>(used_)) : 0.0;
     const double heads = a_rms > 0.0 ? head_bias_ / a_rms : 0.0;
     const double t = student_t975(batches_ - 1);
-    const double half = std::sqrt(t * t * noise * noise +
-                                  1.96 * 1.96 * (law * law + offset * offset + heads * heads));
+    const double tl = t975_of(level_dof_), to = t975_of(offset_dof_);
+    const double half = std::sqrt(t * t * noise * noise + tl * tl * law * law +
+                                  to * to * offset * offset + 1.96 * 1.96 * heads * heads);
     return std::min(half, whole_pipe);
 }
 

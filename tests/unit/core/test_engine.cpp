@@ -118,6 +118,33 @@ TEST(Engine, AFailedReadIsBridgedWithTheLastGoodValues) {
     EXPECT_FALSE(e.events & core::event::fault_end);
 }
 
+TEST(Engine, AGapIsBridgedWithTheMedianOfTheLastGoodValues) {
+    // A spike's rising edge passes as good (one step within the band), then the spike fails
+    // the checks for a whole gap: the gap holds the median of the last five good values (q),
+    // not the edge, so the filtered flow does not climb towards the edge. Holding the edge
+    // for 12 samples, (31) with α = 0.95 would end about half-way to it (1 − 0.95¹³ = 0.49).
+    const Rig base;
+    auto cfg = base.cfg;
+    cfg.max_gap_samples = 12;
+    core::Engine engine(cfg);
+    const double q = base.q, dt = cfg.sample_period_s;
+    int k = 0;
+    core::Estimate e;
+    for (; k < 200; ++k)
+        e = engine.step(test::steady_sample(k * dt, q, q, 5.0, 2.0));
+    ASSERT_EQ(e.state, EngineState::monitoring);
+    const double edge = q * 1.02;
+    e = engine.step(test::steady_sample(k++ * dt, q, edge, 5.0, 2.0));
+    ASSERT_EQ(e.status[1], core::ChannelStatus::ok);
+    for (int i = 0; i < cfg.max_gap_samples; ++i) {
+        auto s = test::steady_sample(k++ * dt, q, q, 5.0, 2.0);
+        s.status[1] = core::ChannelStatus::daq_error;
+        e = engine.step(s);
+        ASSERT_TRUE(e.events & core::event::gap_bridged);
+    }
+    EXPECT_NEAR(e.q_out_m3s, q, 0.1 * (edge - q));
+}
+
 TEST(Engine, OneReadInFiftyFailingNeverStopsTheDetector) {
     Rig r;
     r.feed(r.q, r.q, 200);

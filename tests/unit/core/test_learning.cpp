@@ -1,6 +1,7 @@
 // Beyond the paper: leak-free learning, the anchored friction law and steady-state isolation.
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -225,6 +226,63 @@ TEST(SteadyStateIsolator, ConfidenceIntervalShrinksWithData) {
     EXPECT_NEAR(law_part, 0.2, 0.05);
     EXPECT_GE(ci_long, 1.96 * law_part * 0.999);
     EXPECT_LE(ci_long, 1.96 * law_part * 1.1);
+}
+
+TEST(SteadyStateIsolator, TheLevelsPartIsStudentsTForTheDegreesOfFreedomBehindIt) {
+    // The same data as above; the level's variance now rests on 2 degrees of freedom (a few
+    // batches of leak-free data), so its 95 % quantile is t(2) = 4.303, not 1.96.
+    FrictionLaw law = FrictionLaw::constant_f(0.021);
+    Isolation i;
+    const Profile p = leaking(law, 40.0, 0.0049, 1e-4, 4.8);
+    std::mt19937_64 rng(3);
+    std::normal_distribution<double> noise(0.0, 2e-6);
+    for (int k = 0; k < 840; ++k)
+        i.det.add({p.q_in + noise(rng), p.q_out + noise(rng), p.h_in, p.h_out});
+    i.iso.start(law, 0.0, 1e-4, 0.0);
+    i.iso.set_uncertainty_dof(2.0, std::numeric_limits<double>::infinity());
+    for (int k = 0; k < 20000; ++k)
+        i.add(p.q_in + noise(rng), p.q_out + noise(rng), p.h_in, p.h_out);
+    const double k_pipe = 1.0 / (2 * 9.81 * D * A * A);
+    const double law_part =
+        (p.h_in - p.h_out) / (k_pipe * 0.021 * (p.q_in * p.q_in - p.q_out * p.q_out)) * 1e-4;
+    EXPECT_GE(i.iso.ci95(), 4.303 * law_part * 0.999);
+    EXPECT_LE(i.iso.ci95(), 4.303 * law_part * 1.1);
+    // Halfway between 2 and 3 degrees of freedom: halfway between t(2) and t(3) = 3.182.
+    i.iso.set_uncertainty_dof(2.5, std::numeric_limits<double>::infinity());
+    EXPECT_GE(i.iso.ci95(), 0.5 * (4.303 + 3.182) * law_part * 0.999);
+    EXPECT_LE(i.iso.ci95(), 0.5 * (4.303 + 3.182) * law_part * 1.1);
+    // A restart forgets them.
+    i.iso.start(law, 0.0, 1e-4, 0.0);
+    for (int k = 0; k < 20000; ++k)
+        i.add(p.q_in + noise(rng), p.q_out + noise(rng), p.h_in, p.h_out);
+    EXPECT_LE(i.iso.ci95(), 1.96 * law_part * 1.1);
+}
+
+TEST(LeakFreeLearner, TheOffsetsDriftingFilterIsFedAndCountsItsDegreesOfFreedom) {
+    // Batches of 1 s (10 samples) of steady data with Qin − Qout = 1e-6 plus noise: once the
+    // offset's filter has batches, δ's variance and time are its own, and its degrees of
+    // freedom are those of the lag-2 changes behind R, 2·(batches − 2)/3.
+    core::LearnerParams lp{
+        .time_constant_s = 1000.0, .delay_s = 1.0, .sample_period_s = 0.1, .min_s = 1.0};
+    lp.level_batch_s = 1.0;
+    core::LeakFreeLearner l(lp);
+    SteadyFeed f;
+    std::mt19937_64 rng(5);
+    std::normal_distribution<double> noise(0.0, 1e-7);
+    core::LearntState s;
+    for (int k = 0; k < 1000; ++k) {  // 100 s through a 1 s delay line
+        auto in = f.in(0.005 + 1e-6 + noise(rng), 0.005, 5.0, 2.0, 0.02, -1e-11);
+        in.t_s = 0.1 * k;
+        l.add(in, f.det);
+    }
+    s = l.state();
+    EXPECT_GT(s.flow_offset_time_s, 90.0);  // the filter's last batch, near the end
+    EXPECT_NEAR(s.flow_offset, 1e-6, 3e-8);
+    // About 98 batches of 1 s: 2·96/3 = 64 degrees of freedom (the steadiness detector's
+    // warm-up and the delay line take a few seconds).
+    EXPECT_GT(s.offset_dof, 55.0);
+    EXPECT_LT(s.offset_dof, 66.0);
+    EXPECT_GE(s.level_dof, 1.0);
 }
 
 TEST(EngineLearning, AMeterOffsetIsLearntAndRaisesNoAlarm) {

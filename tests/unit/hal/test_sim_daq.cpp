@@ -153,10 +153,10 @@ TEST(SimDaq, TheDeviceGoneForAWhile) {
 
 TEST(SimDaq, InjectedFaultsLeadTheEngineToFaultAndBack) {
     auto c = sim_config();
-    // Cycles 990–999 (116.8–117.9 s): ten failed reads, more than detector.max_gap_samples (8)
-    // bridges.
+    // Cycles 984–999 (116.1–117.9 s): sixteen failed reads, more than
+    // detector.max_gap_samples (12) bridges.
     c.daq.settings<leakd::hal::SimSettings>().error_every_n = 1000;
-    c.daq.settings<leakd::hal::SimSettings>().error_burst = 10;
+    c.daq.settings<leakd::hal::SimSettings>().error_burst = 16;
     auto daq = make(c);
     daq.configure();
     const leakd::hal::InputConversion conv(c.daq);
@@ -175,8 +175,8 @@ TEST(SimDaq, InjectedFaultsLeadTheEngineToFaultAndBack) {
             leakd::hal::InputConversion::mark_failed(k * dt, s);
         const auto e = engine.step(s.sample);
         (void)daq.write(valves.safe());
-        if (k == 985) monitoring_before = e.state == EngineState::monitoring;
-        if (k >= 990 && k < 1000) {
+        if (k == 980) monitoring_before = e.state == EngineState::monitoring;
+        if (k >= 984 && k < 1000) {
             fault = fault || e.state == EngineState::fault;
             for (auto st : e.status)
                 EXPECT_EQ(st, leakd::core::ChannelStatus::daq_error);

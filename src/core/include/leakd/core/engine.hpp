@@ -109,6 +109,13 @@ class Engine {
     // The last sample whose channels were all good, and the failed samples bridged since.
     Sample last_good_{};
     bool have_good_ = false;
+    // Each channel's last good values: a gap is bridged with their median, so that the rising
+    // edge of a spike that passed as good is not held for the whole gap
+    // (docs/algorithm.md, "Spikes").
+    static constexpr std::size_t bridge_median_samples = 5;
+    std::array<std::array<double, bridge_median_samples>, channel_count> recent_good_{};
+    std::size_t recent_count_ = 0;
+    [[nodiscard]] double bridge_value(std::size_t channel) const;
     int gap_run_ = 0;
     std::uint32_t pending_events_ = 0;  ///< from ack/rearm, reported with the next sample
     EngineState last_reported_ = EngineState::starting;

@@ -115,6 +115,11 @@ struct LearntState {
     double flow_offset_std = 0.0;       ///< standard uncertainty of δ at flow_offset_time_s...
     double flow_offset_drift = 0.0;     ///< ... and its variance's growth per second after it
     double flow_offset_time_s = 0.0;
+    /// Degrees of freedom of the level's and the offset's variances: the independent batch
+    /// changes they were estimated from, so that their 95 % quantile is Student's t
+    /// (docs/algorithm.md, "The position").
+    double level_dof = 1.0;
+    double offset_dof = 1.0;
     double head_drop = 0.0;  ///< E[Hin − Hout]
     double phi_mean = 0.0;
     double phi_std = 0.0;

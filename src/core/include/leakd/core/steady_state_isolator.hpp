@@ -48,6 +48,12 @@ class SteadyStateIsolator {
     void set_law_uncertainty(double law_relative_std) { law_std_ = law_relative_std; }
     /// So does the offset's (m³/s).
     void set_offset_uncertainty(double offset_std_m3s) { offset_std_ = offset_std_m3s; }
+    /// The degrees of freedom behind the level's and the offset's variances (estimated from
+    /// few batches, their 95 % quantile is Student's t, not 1.96).
+    void set_uncertainty_dof(double level_dof, double offset_dof) {
+        level_dof_ = level_dof;
+        offset_dof_ = offset_dof;
+    }
     /// Standard uncertainty of the mean head difference from the heads' resolution (m).
     void set_head_bias(double std_m) { head_bias_ = std_m; }
     /// The law's level moved by this factor since the alarm (its learnt slope).
@@ -94,6 +100,8 @@ class SteadyStateIsolator {
     double level_factor_ = 1.0;
     double head_bias_ = 0.0;
     double offset_std_ = 0.0;
+    double level_dof_ = std::numeric_limits<double>::infinity();
+    double offset_dof_ = std::numeric_limits<double>::infinity();
     bool active_ = false;
     std::size_t batch_samples_;
     std::array<Block, 4> pending_{};  ///< blocks not decided yet, by id % 4
