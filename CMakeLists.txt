@@ -28,6 +28,8 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(COMEDI REQUIRED IMPORTED_TARGET comedilib)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+# The MQTT publisher (docs/fleet.md); Debian libmosquitto-dev.
+pkg_check_modules(MOSQUITTO REQUIRED IMPORTED_TARGET libmosquitto)
 
 # Warnings are errors in every target of ours (the design card's rule).
 add_library(leakd_warnings INTERFACE)

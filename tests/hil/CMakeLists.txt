@@ -39,3 +39,12 @@ leakd_add_test(test_hil_socket_abuse SOURCES test_socket_abuse.cpp
                GTEST_MAIN)
 target_compile_definitions(test_hil_socket_abuse PRIVATE LEAKD_BIN="$<TARGET_FILE:leakd>")
 add_dependencies(test_hil_socket_abuse leakd)
+
+# The MQTT publisher with a real broker (issue 16 §5, docs/fleet.md "Tests"): mosquitto started by
+# the test on a loopback port; leakd on the real clock at x50.
+leakd_add_test(test_hil_mqtt SOURCES test_mqtt.cpp mqtt_broker.cpp leakd_process.cpp
+               LIBS nlohmann_json::nlohmann_json PkgConfig::MOSQUITTO Threads::Threads LABELS hil
+               GTEST_MAIN)
+target_compile_definitions(test_hil_mqtt PRIVATE LEAKD_BIN="$<TARGET_FILE:leakd>"
+                           LEAKCTL_BIN="$<TARGET_FILE:leakctl>")
+add_dependencies(test_hil_mqtt leakd leakctl)

@@ -150,6 +150,15 @@ std::string status_table(const json& s) {
     const json& cl = s.value("clients", json::object());
     out += row("clients", f("%.0f connected (at most %.0f), %.0f messages dropped to slow clients",
                             num(cl, "connected"), num(cl, "max"), num(cl, "messages_dropped")));
+    // Only when the publisher is on (docs/fleet.md "Nothing lost").
+    if (const auto mq = s.find("mqtt"); mq != s.end() && mq->is_object()) {
+        const std::string err = str(*mq, "last_error");
+        out += row("mqtt",
+                   f("%s %s, %.0f delivered, %.0f spooled, %.0f estimates dropped%s",
+                     mq->value("connected", false) ? "connected to" : "NOT connected to",
+                     str(*mq, "broker").c_str(), num(*mq, "delivered"), num(*mq, "spooled"),
+                     num(*mq, "estimates_dropped"), err.empty() ? "" : (" (" + err + ")").c_str()));
+    }
     return out;
 }
 

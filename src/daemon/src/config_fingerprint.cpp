@@ -13,7 +13,7 @@ std::map<std::string, std::string> restart_sections(const std::string& config_pa
         return out;
     }
     if (!root.IsMap()) return out;
-    for (const char* s : {"pipe", "detector", "valves", "daq", "plant"})
+    for (const char* s : {"pipe", "detector", "valves", "daq", "plant", "mqtt"})
         out[s] = root[s] ? YAML::Dump(root[s]) : std::string();
     const YAML::Node d = root["daemon"];
     for (const char* s : {"socket", "rt"})

@@ -12,6 +12,7 @@
 #include "leakd/config/config_error.hpp"
 #include "leakd/daemon/config_fingerprint.hpp"
 #include "leakd/daemon/journal_sink.hpp"
+#include "leakd/daemon/mqtt_sink.hpp"
 #include "leakd/daemon/recording_sink.hpp"
 #include "leakd/daemon/socket_sink.hpp"
 #include "leakd/daemon/status_report.hpp"
@@ -63,6 +64,9 @@ Supervisor::Supervisor(common::Config config, Overrides overrides, RtLoop& loop,
     sinks_.push_back(std::make_unique<SocketSink>(hub_, valves_));
     sinks_.push_back(std::make_unique<JournalSink>(config_, valves_));
     sinks_.push_back(std::make_unique<SystemdSink>(notifier_, loop_, daq_, config_));
+    if (config_.mqtt.enabled)
+        sinks_.push_back(
+            std::make_unique<MqttSink>(config_, valves_, [this] { return status(false); }));
 
     start_wall_s_ = monotonic_s();
     running_sections_ = restart_sections(config_.path);
@@ -105,7 +109,10 @@ json Supervisor::status(bool histograms) {
                             hub_.count(),   hub_.served(),
                             hub_.dropped(), monotonic_s() - start_wall_s_,
                             hub_.path()};
-    return status_report(src, histograms);
+    json j = status_report(src, histograms);
+    for (const auto& sink : sinks_)
+        sink->report(j);
+    return j;
 }
 
 int Supervisor::run() {

@@ -48,4 +48,21 @@ TEST(LeakctlFormatting, TheStatusIsolationRowGivesTheConfidenceInterval) {
     EXPECT_THAT(status_table(status), HasSubstr("+- 0.50 m (95 %)"));
 }
 
+TEST(LeakctlFormatting, TheStatusMqttRowCountsTheDroppedEstimates) {
+    const json off = {{"state", "MONITORING"}, {"t_s", 10.0}};
+    EXPECT_THAT(status_table(off), Not(HasSubstr("mqtt")));
+    const json on = {{"state", "MONITORING"},
+                     {"t_s", 10.0},
+                     {"mqtt",
+                      {{"connected", false},
+                       {"broker", "broker.example:1883"},
+                       {"delivered", 3},
+                       {"spooled", 2},
+                       {"estimates_dropped", 41},
+                       {"last_error", "Connection refused"}}}};
+    EXPECT_THAT(status_table(on),
+                HasSubstr("NOT connected to broker.example:1883, 3 delivered, 2 spooled, 41 "
+                          "estimates dropped (Connection refused)"));
+}
+
 }  // namespace

@@ -29,3 +29,6 @@ leakd_add_test(test_rt_syscalls SOURCES test_rt_syscalls.cpp LIBS leakd_daemon l
 # Serial: the abuse test asserts that no deadline is missed on the real clock.
 leakd_add_test(test_supervisor SOURCES test_supervisor.cpp test_sd_notify.cpp
                LIBS leakd_daemon yaml-cpp SERIAL)
+
+# The MQTT publisher's spool (docs/fleet.md "Nothing lost").
+leakd_add_test(test_mqtt_spool SOURCES test_mqtt_spool.cpp LIBS leakd_daemon)

@@ -8,6 +8,7 @@
 
 #include "leakd/config/config.hpp"
 #include "leakd/daemon/snapshot.hpp"
+#include "leakd/protocol/protocol.hpp"
 
 namespace leakd::daemon {
 
@@ -31,6 +32,8 @@ class SnapshotSink {
     virtual void reconfigure(const common::Config& /*config*/) {}
     /// Shutdown, after the last snapshot.
     virtual void close() {}
+    /// Adds the sink's own part to the status reply (docs/protocol.md "status"), if any.
+    virtual void report(protocol::json& /*status*/) const {}
 };
 
 }  // namespace leakd::daemon
