@@ -55,7 +55,7 @@ install(DIRECTORY "${PROJECT_SOURCE_DIR}/config/scenarios" DESTINATION ${LEAKD_E
         FILES_MATCHING PATTERN "*.yaml" PATTERN "*.csv")
 
 # --- systemd: the unit, the users and groups, the state directory ---
-install(FILES systemd/leakd.service DESTINATION "${LEAKD_SYSTEMD_UNIT_DIR}")
+install(FILES systemd/leakd.service systemd/leakd@.service DESTINATION "${LEAKD_SYSTEMD_UNIT_DIR}")
 install(FILES sysusers.d/leakd.conf DESTINATION "${LEAKD_SYSUSERS_DIR}")
 install(FILES tmpfiles.d/leakd.conf DESTINATION "${LEAKD_TMPFILES_DIR}")
 

@@ -406,4 +406,17 @@ bool ComediDaq::reopen() {
     return true;
 }
 
+std::vector<std::string> ComediDaq::claims() const {
+    // The board's first AI and AO subdevices (configure() finds them so): a channel of each is
+    // named by the device, the kind and its number.
+    std::vector<std::string> out;
+    for (const auto& in : config_.inputs)
+        out.push_back(settings_.device + " AI " + std::to_string(in.channel));
+    for (const auto& t : config_.temperature_inputs)
+        if (t) out.push_back(settings_.device + " AI " + std::to_string(t->channel));
+    for (const auto& o : config_.outputs)
+        out.push_back(settings_.device + " AO " + std::to_string(o.channel));
+    return out;
+}
+
 }  // namespace leakd::hal

@@ -18,6 +18,7 @@ add_library(leakd_daemon
   src/config_report.cpp
   src/cycle_clock.cpp
   src/daemon.cpp
+  src/daq_channel_lock.cpp
   src/event_loop.cpp
   src/event_publisher.cpp
   src/journal_sink.cpp

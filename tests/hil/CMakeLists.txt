@@ -48,3 +48,10 @@ leakd_add_test(test_hil_mqtt SOURCES test_mqtt.cpp mqtt_broker.cpp leakd_process
 target_compile_definitions(test_hil_mqtt PRIVATE LEAKD_BIN="$<TARGET_FILE:leakd>"
                            LEAKCTL_BIN="$<TARGET_FILE:leakctl>")
 add_dependencies(test_hil_mqtt leakd leakctl)
+
+# leakctl --instance (issue 16 §1).
+leakd_add_test(test_hil_instances SOURCES test_instances.cpp leakd_process.cpp
+               LIBS nlohmann_json::nlohmann_json LABELS hil GTEST_MAIN)
+target_compile_definitions(test_hil_instances PRIVATE LEAKD_BIN="$<TARGET_FILE:leakd>"
+                           LEAKCTL_BIN="$<TARGET_FILE:leakctl>")
+add_dependencies(test_hil_instances leakd leakctl)

@@ -99,6 +99,8 @@ DaemonConfig load_daemon_section(std::optional<YamlMap> section) {
                                          {"info", "info"},
                                          {"warn", "warn"},
                                          {"error", "error"}});
+    d.lock_dir = m.string("lock_dir", d.lock_dir);
+    if (d.lock_dir.empty()) m.fail("lock_dir", "must not be empty");
     m.finish();
     return d;
 }

@@ -1,10 +1,12 @@
 #include "leakd/ctl/connection.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <poll.h>
+#include <stdexcept>
 #include <sys/socket.h>
 #include <sys/un.h>
 #include <system_error>
@@ -24,6 +26,20 @@ std::string socket_path(const std::string& option) {
     if (!option.empty()) return option;
     if (const char* env = std::getenv("LEAKD_SOCKET"); env && *env) return env;
     return protocol::default_socket_path;
+}
+
+std::string instance_socket_path(const std::string& name) {
+    const bool ok = !name.empty() && name[0] != '.' && name.size() <= 64 &&
+                    std::all_of(name.begin(), name.end(), [](char c) {
+                        return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+                               (c >= '0' && c <= '9') || c == '-' || c == '_' || c == '.';
+                    });
+    if (!ok)
+        throw std::invalid_argument("'" + name +
+                                    "' is not an instance name (letters, digits, '-', '_', '.'; "
+                                    "at most 64; the NAME of leakd@NAME.service)");
+    // leakd@.service's RuntimeDirectory=leakd-%i and --socket (packaging/systemd).
+    return "/run/leakd-" + name + "/leakd.sock";
 }
 
 Connection::Connection(const std::string& socket_path, double timeout_s) : path_(socket_path) {

@@ -147,6 +147,11 @@ static int leakctl_main(int argc, char** argv) {
     app.add_option("--socket", socket,
                    "leakd's socket (default $LEAKD_SOCKET or " +
                        std::string(protocol::default_socket_path) + ")");
+    std::string instance;
+    auto* instance_opt = app.add_option("--instance", instance,
+                                        "the instance NAME of leakd@NAME.service: its socket "
+                                        "/run/leakd-NAME/leakd.sock");
+    app.get_option("--socket")->excludes(instance_opt);
     app.add_option("--timeout", timeout, "seconds to wait for leakd's reply")
         ->check(CLI::PositiveNumber);
 
@@ -201,7 +206,14 @@ static int leakctl_main(int argc, char** argv) {
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
 
-    const std::string path = leakd::ctl::socket_path(socket);
+    std::string path;
+    try {
+        path = instance.empty() ? leakd::ctl::socket_path(socket)
+                                : leakd::ctl::instance_socket_path(instance);
+    } catch (const std::invalid_argument& e) {
+        std::fprintf(stderr, "leakctl: --instance: %s\n", e.what());
+        return 2;
+    }
     try {
         Connection c(path, timeout);
         if (status->parsed()) return do_status(c, as_json, histogram, timeout);

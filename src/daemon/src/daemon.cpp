@@ -9,6 +9,7 @@
 #include <spdlog/spdlog.h>
 
 #include "leakd/config/config_error.hpp"
+#include "leakd/daemon/daq_channel_lock.hpp"
 #include "leakd/daemon/logging.hpp"
 #include "leakd/daemon/rt_loop.hpp"
 #include "leakd/daemon/rt_thread.hpp"
@@ -77,9 +78,14 @@ int Daemon::run() {
                      ? ", time scale x" + std::to_string(options_.time_scale)
                      : std::string());
 
+    // Declared first, released last: the channels stay ours until the DAQ is closed.
+    std::unique_ptr<DaqChannelLock> channel_lock;
     std::unique_ptr<hal::Daq> daq;
     try {
         daq = factory_(config);
+        channel_lock = std::make_unique<DaqChannelLock>(
+            config.daemon.lock_dir, daq->claims(),
+            "pid " + std::to_string(::getpid()) + ", config " + config.path);
         daq->configure();
     } catch (const common::ConfigError& e) {
         spdlog::critical("{}", e.what());

@@ -32,3 +32,5 @@ leakd_add_test(test_supervisor SOURCES test_supervisor.cpp test_sd_notify.cpp
 
 # The MQTT publisher's spool (docs/fleet.md "Nothing lost").
 leakd_add_test(test_mqtt_spool SOURCES test_mqtt_spool.cpp LIBS leakd_daemon)
+# Two instances never share a DAQ channel (docs/fleet.md "Instances").
+leakd_add_test(test_daq_channel_lock SOURCES test_daq_channel_lock.cpp LIBS leakd_daemon)

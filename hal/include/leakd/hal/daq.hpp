@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "leakd/core/sample.hpp"
 
@@ -138,6 +139,10 @@ class Daq {
 
     /// Transfer statistics (zero for drivers that do not count); the owner's only, as above.
     [[nodiscard]] virtual DaqCounters counters() const noexcept { return {}; }
+    /// The hardware it drives, one name per channel ("/dev/comedi0 AI 2"), for the daemon's
+    /// per-channel locks: two leakd instances never share one (docs/fleet.md "Instances").
+    /// Empty for a driver with no hardware (sim, replay). Not on the real-time path.
+    [[nodiscard]] virtual std::vector<std::string> claims() const { return {}; }
 };
 
 }  // namespace leakd::hal

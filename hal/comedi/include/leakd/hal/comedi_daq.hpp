@@ -39,6 +39,7 @@ class ComediDaq final : public Daq {
     bool reopen() override;
     [[nodiscard]] std::string last_error() const override { return error_.str(); }
     [[nodiscard]] std::string_view error_text() const noexcept override { return error_.view(); }
+    [[nodiscard]] std::vector<std::string> claims() const override;
     [[nodiscard]] DaqCounters counters() const noexcept override { return counters_; }
 
     /// What configure() found, for `leakd --check-config` and the logs: subdevices, ranges,

@@ -55,6 +55,9 @@ struct DaemonConfig {
     double status_period_s = 5.0;  ///< how often STATUS= is sent to systemd
     std::string log_file;          ///< empty: journald under systemd, else stderr
     std::string log_level = "info";
+    /// One flock(2)ed file per DAQ channel in use: two instances never share a channel
+    /// (docs/fleet.md "Instances").
+    std::string lock_dir = "/run/lock/leakd";
 };
 
 /// The per-cycle CSV recording (a superset of the contract of docs/recording.md).

@@ -48,5 +48,9 @@ class Connection {
 
 /// The socket leakctl uses: --socket, else $LEAKD_SOCKET, else the default of docs/protocol.md.
 std::string socket_path(const std::string& option);
+/// The socket of the instance `name` of leakd@.service: /run/leakd-NAME/leakd.sock
+/// (docs/fleet.md "Instances"). Throws std::invalid_argument for a name that is not one path
+/// component of letters, digits, '-', '_' and '.' (and not beginning with '.').
+std::string instance_socket_path(const std::string& name);
 
 }  // namespace leakd::ctl
