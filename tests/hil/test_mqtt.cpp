@@ -150,6 +150,44 @@ TEST(MqttFleet, ThreeInstancesOneSubscriberSeesAllAndTheLeak) {
     EXPECT_THAT(leaky_state["state"].get<std::string>(), testing::AnyOf("LEAK", "ISOLATED"));
     EXPECT_EQ(of_kind(late.messages(), "state", "quiet").back().json["state"], "MONITORING");
 
+    // The fleet view (issue 16 §4): every pipeline from the retained messages. A status after
+    // the isolation first (they come every 0.5 s).
+    ASSERT_TRUE(wait_for(
+        [&] {
+            const auto st = of_kind(sub.messages(), "status", "leaky");
+            return !st.empty() && st.back().json["isolation"].is_object();
+        },
+        10));
+    const std::string fleet =
+        std::string(LEAKCTL_BIN) + " fleet --broker 127.0.0.1:" + std::to_string(broker.port());
+    auto r = sh(fleet + " --json");
+    ASSERT_EQ(r.code, 0) << r.out;
+    const json rows = json::parse(r.out);
+    ASSERT_EQ(rows.size(), 3u) << r.out;
+    EXPECT_EQ(rows[0]["site"], "plant-a");
+    EXPECT_EQ(rows[0]["pipeline"], "leaky");
+    EXPECT_THAT(rows[0]["state"].get<std::string>(), testing::AnyOf("LEAK", "ISOLATED"));
+    EXPECT_TRUE(rows[0]["alarm"].is_object());
+    EXPECT_NEAR(rows[0]["isolation"]["position_m"].get<double>(), 20.0, 2.5);
+    EXPECT_TRUE(rows[0]["isolation"]["position_ci95_m"].is_number());
+    EXPECT_EQ(rows[1]["pipeline"], "quiet");
+    EXPECT_EQ(rows[1]["state"], "MONITORING");
+    EXPECT_TRUE(rows[1]["alarm"].is_null());
+    EXPECT_EQ(rows[2]["site"], "plant-b");
+    for (const auto& row : rows) {
+        EXPECT_TRUE(row["online"].get<bool>());
+        EXPECT_NEAR(row["last_seen_unix"].get<double>(), unix_now(), 10.0);
+    }
+    r = sh(fleet);
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_THAT(r.out, HasSubstr("(95 %)"));
+    EXPECT_THAT(r.out, HasSubstr("third"));
+    EXPECT_EQ(sh(std::string(LEAKCTL_BIN) + " fleet --broker 127.0.0.1:" +
+                 std::to_string(leakd::hil::free_port()) + " --wait 2")
+                  .code,
+              3)
+        << "no broker there";
+
     // Stopped cleanly: each says so, retained.
     EXPECT_EQ(quiet.terminate(), 0);
     EXPECT_EQ(leaky.terminate(), 0);
@@ -162,6 +200,7 @@ TEST(MqttFleet, ThreeInstancesOneSubscriberSeesAllAndTheLeak) {
         },
         10));
     EXPECT_EQ(of_kind(sub.messages(), "status", "leaky").back().json["reason"], "stopped");
+    EXPECT_THAT(sh(fleet).out, HasSubstr("OFFLINE (stopped)"));
 }
 
 TEST(MqttOutage, AnAlarmDuringAnOutageArrivesAfterTheBrokerIsBack) {

@@ -7,11 +7,13 @@
 #include <cmath>
 #include <cstdio>
 #include <signal.h>
+#include <stdexcept>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "leakd/ctl/connection.hpp"
+#include "leakd/ctl/fleet_subscriber.hpp"
 #include "leakd/ctl/formatting.hpp"
 
 namespace {
@@ -190,6 +192,21 @@ static int leakctl_main(int argc, char** argv) {
     auto* rearm =
         app.add_subcommand("rearm", "clear the leak alarm after repair: warm-up, then MONITORING");
 
+    std::string broker;
+    bool fleet_json = false;
+    leakd::ctl::BrokerOptions fleet_options;
+    auto* fleet = app.add_subcommand(
+        "fleet", "every pipeline that publishes to an MQTT broker, from its retained messages");
+    fleet->add_option("--broker", broker, "HOST[:PORT] (default port 1883)")->required();
+    fleet->add_option("--prefix", fleet_options.prefix,
+                      "the topics' first level (mqtt.topic_prefix)");
+    fleet->add_option("--username", fleet_options.username, "MQTT user name");
+    fleet->add_option("--password", fleet_options.password, "MQTT password");
+    fleet->add_option("--ca-file", fleet_options.ca_file, "TLS: the broker's CA");
+    fleet->add_option("--wait", fleet_options.timeout_s, "seconds to wait for the broker")
+        ->check(CLI::PositiveNumber);
+    fleet->add_flag("--json", fleet_json, "the pipelines as one JSON array");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -199,6 +216,28 @@ static int leakctl_main(int argc, char** argv) {
     if (vopen->parsed() && !(percent > 0)) {
         std::fprintf(stderr, "leakctl: valve open needs --percent above 0 (use valve close)\n");
         return 2;
+    }
+
+    if (fleet->parsed()) {
+        try {
+            leakd::ctl::parse_broker(broker, fleet_options);
+        } catch (const std::invalid_argument& e) {
+            std::fprintf(stderr, "leakctl: --broker: %s\n", e.what());
+            return 2;
+        }
+        try {
+            const auto rows = leakd::ctl::read_fleet(fleet_options).rows();
+            const double now =
+                std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
+                    .count();
+            const std::string out = fleet_json ? leakd::ctl::fleet_json(rows).dump(2) + "\n"
+                                               : leakd::ctl::fleet_text(rows, now);
+            std::fputs(out.c_str(), stdout);
+            return 0;
+        } catch (const leakd::ctl::BrokerError& e) {
+            std::fprintf(stderr, "leakctl: %s\n", e.what());
+            return 3;
+        }
     }
 
     struct sigaction sa {};
