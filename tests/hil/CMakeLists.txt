@@ -55,3 +55,11 @@ leakd_add_test(test_hil_instances SOURCES test_instances.cpp leakd_process.cpp
 target_compile_definitions(test_hil_instances PRIVATE LEAKD_BIN="$<TARGET_FILE:leakd>"
                            LEAKCTL_BIN="$<TARGET_FILE:leakctl>")
 add_dependencies(test_hil_instances leakd leakctl)
+
+# The fleet's scale on this machine (issue 16 §6): a program, not a test; scripts/fleet-scale.
+add_executable(fleet_scale fleet_scale.cpp mqtt_broker.cpp leakd_process.cpp)
+target_link_libraries(fleet_scale PRIVATE nlohmann_json::nlohmann_json PkgConfig::MOSQUITTO
+                      Threads::Threads leakd_warnings)
+target_compile_definitions(fleet_scale PRIVATE LEAKD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           LEAKD_BIN="$<TARGET_FILE:leakd>" LEAKCTL_BIN="$<TARGET_FILE:leakctl>")
+add_dependencies(fleet_scale leakd leakctl)

@@ -124,6 +124,8 @@ void Subscriber::on_message(mosquitto*, void* self, const mosquitto_message* m) 
     msg.payload.assign(static_cast<const char*>(m->payload),
                        static_cast<std::size_t>(m->payloadlen));
     msg.retained = m->retain;
+    msg.received_unix =
+        std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
     msg.json = nlohmann::json::parse(msg.payload, nullptr, false);
     if (msg.json.is_discarded()) msg.json = nullptr;
     const std::scoped_lock lock(s->mutex_);

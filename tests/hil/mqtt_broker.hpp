@@ -47,7 +47,8 @@ struct MqttMessage {
     std::string topic;
     std::string payload;
     bool retained = false;
-    nlohmann::json json;  ///< the payload parsed (null when it is not JSON)
+    nlohmann::json json;       ///< the payload parsed (null when it is not JSON)
+    double received_unix = 0;  ///< when it arrived (wall clock)
 };
 
 class Subscriber {
