@@ -28,6 +28,7 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(COMEDI REQUIRED IMPORTED_TARGET comedilib)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+pkg_check_modules(MODBUS REQUIRED IMPORTED_TARGET libmodbus)
 
 # Warnings are errors in every target of ours (the design card's rule).
 add_library(leakd_warnings INTERFACE)

@@ -14,6 +14,7 @@ add_library(leakd_config
   src/daq_config.cpp
   src/daq_drivers.cpp
   src/detector_config.cpp
+  src/modbus_config.cpp
   src/pipe_config.cpp
   src/plant_config.cpp
   src/yaml_reader.cpp)

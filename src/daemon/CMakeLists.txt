@@ -24,6 +24,10 @@ add_library(leakd_daemon
   src/latency_histogram.cpp
   src/leakd_main.cpp
   src/logging.cpp
+  src/modbus_allow_list.cpp
+  src/modbus_register_map.cpp
+  src/modbus_server.cpp
+  src/modbus_sink.cpp
   src/peer_credentials.cpp
   src/recorder.cpp
   src/recording_sink.cpp
@@ -39,7 +43,7 @@ target_include_directories(leakd_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 target_compile_definitions(leakd_daemon PUBLIC LEAKD_VERSION="${PROJECT_VERSION}")
 target_link_libraries(leakd_daemon
   PUBLIC leakd_cycle leakd_hal leakd_config leakd_protocol leakd_recording leakd_core Threads::Threads
-  PRIVATE spdlog::spdlog CLI11::CLI11 PkgConfig::SYSTEMD yaml-cpp leakd_warnings)
+  PRIVATE spdlog::spdlog CLI11::CLI11 PkgConfig::SYSTEMD PkgConfig::MODBUS yaml-cpp leakd_warnings)
 
 add_executable(leakd src/main.cpp)
 target_link_libraries(leakd PRIVATE leakd_daemon leakd_warnings)

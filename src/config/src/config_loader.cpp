@@ -37,6 +37,7 @@ Config load(YamlMap root) {
     c.daq = load_daq_section(root.optional_map("daq"), c.valves, c.engine.sample_period_s, c.path);
     c.daemon = load_daemon_section(root.optional_map("daemon"));
     c.recording = load_recording_section(root.optional_map("recording"));
+    c.modbus = load_modbus_section(root.optional_map("modbus"));
     c.plant = load_plant_section(root.optional_map("plant"), c);
     root.finish();
 

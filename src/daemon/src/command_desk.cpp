@@ -48,12 +48,53 @@ void CommandDesk::handle(ClientConnection& c, const std::string& line) {
         c.topics &= ~un->topics;
         send(c, protocol::reply_ok(req.id));
     } else if (auto* v = std::get_if<protocol::ValveCommand>(&req.command)) {
-        valve(c, req.id, *v);
+        valve(socket_requester(c, req.id), *v);
     } else if (std::holds_alternative<protocol::AckCommand>(req.command)) {
-        alarm_command(c, req.id, RtCommandKind::ack);
+        alarm_command(socket_requester(c, req.id), RtCommandKind::ack);
     } else if (std::holds_alternative<protocol::RearmCommand>(req.command)) {
-        alarm_command(c, req.id, RtCommandKind::rearm);
+        alarm_command(socket_requester(c, req.id), RtCommandKind::rearm);
     }
+}
+
+CommandDesk::Requester CommandDesk::socket_requester(ClientConnection& c, const json& id) {
+    Requester r;
+    r.who = c.who();
+    r.permit = [this, &c, &id](const std::string& what) { return check_operator(c, id, what); };
+    r.refuse = [this, &c, &id](RemoteOutcome, const std::string& error) {
+        send(c, protocol::reply_error(id, error));
+    };
+    r.post = [this, &c, &id](RtCommand cmd, Pending p) { post(c, id, cmd, std::move(p)); };
+    return r;
+}
+
+CommandDesk::Requester CommandDesk::remote_requester(RemoteRequest rq) {
+    Requester r;
+    r.who = rq.who;
+    r.permit = [this, refusal = rq.not_permitted, done = rq.done](const std::string& what) {
+        if (refusal.empty()) return true;
+        spdlog::warn("{} refused: {}", what, refusal);
+        done(RemoteOutcome::not_permitted, refusal);
+        return false;
+    };
+    r.refuse = [done = rq.done](RemoteOutcome o, const std::string& error) { done(o, error); };
+    r.post = [this, done = std::move(rq.done)](RtCommand cmd, Pending p) {
+        // The same bound as the socket's commands (post below).
+        if (pending_.size() >= loop_.command_capacity())
+            return done(RemoteOutcome::refused, "busy: too many commands in flight, retry");
+        cmd.token = next_token_++;
+        p.remote = done;
+        if (!loop_.post(cmd)) return done(RemoteOutcome::refused, "busy: retry");
+        pending_.emplace(cmd.token, std::move(p));
+    };
+    return r;
+}
+
+void CommandDesk::submit(RemoteRequest r, const protocol::ValveCommand& v) {
+    valve(remote_requester(std::move(r)), v);
+}
+
+void CommandDesk::submit(RemoteRequest r, RtCommandKind alarm_kind) {
+    alarm_command(remote_requester(std::move(r)), alarm_kind);
 }
 
 void CommandDesk::subscribe(ClientConnection& c, const json& id,
@@ -84,29 +125,28 @@ bool CommandDesk::check_operator(ClientConnection& c, const json& id, std::strin
     return false;
 }
 
-void CommandDesk::valve(ClientConnection& c, const json& id, const protocol::ValveCommand& v) {
+void CommandDesk::valve(const Requester& r, const protocol::ValveCommand& v) {
     const bool opening = v.open_percent > 0.0;
     std::string what =
         "valve " + v.valve + " " +
         (opening ? "open " + number_text(v.open_percent) + " %" : std::string("close")) +
-        " requested by " + c.who();
+        " requested by " + r.who;
     spdlog::info("{}", what);
     const auto& vt = config_.daemon.valve_tests;
     if (!vt.allowed) {
         spdlog::warn("{}: refused, valve tests are not allowed", what);
-        return send(c, protocol::reply_error(id,
-                                             "valve tests are not allowed by the configuration "
-                                             "(daemon.valve_tests.allowed is false in " +
-                                                 config_.path + ")"));
+        return r.refuse(RemoteOutcome::not_permitted,
+                        "valve tests are not allowed by the configuration "
+                        "(daemon.valve_tests.allowed is false in " +
+                            config_.path + ")");
     }
-    if (!check_operator(c, id, what)) return;
+    if (!r.permit(what)) return;
 
     RtCommand cmd;
     cmd.kind = RtCommandKind::valve;
     cmd.open_percent = v.open_percent;
     if (v.valve == "all") {
-        if (opening)
-            return send(c, protocol::reply_error(id, "only closing applies to all valves"));
+        if (opening) return r.refuse(RemoteOutcome::invalid, "only closing applies to all valves");
         cmd.all_outputs = true;
     } else {
         const auto it = std::find(valves_.begin(), valves_.end(), v.valve);
@@ -117,12 +157,12 @@ void CommandDesk::valve(ClientConnection& c, const json& id, const protocol::Val
                 names += n;
             }
             const bool configured = config_.valve(v.valve) != nullptr;
-            return send(c, protocol::reply_error(
-                               id, configured ? "valve " + v.valve +
-                                                    " is not driven by any output "
-                                                    "of the board (daq.outputs)"
-                                              : "unknown valve '" + v.valve + "' (valves: " +
-                                                    (names.empty() ? "none" : names) + ", all)"));
+            return r.refuse(RemoteOutcome::invalid,
+                            configured ? "valve " + v.valve +
+                                             " is not driven by any output of the board "
+                                             "(daq.outputs)"
+                                       : "unknown valve '" + v.valve + "' (valves: " +
+                                             (names.empty() ? "none" : names) + ", all)");
         }
         cmd.output = static_cast<std::uint8_t>(it - valves_.begin());
     }
@@ -138,19 +178,19 @@ void CommandDesk::valve(ClientConnection& c, const json& id, const protocol::Val
         what += " for " + number_text(p.duration_s) + " s" + (p.capped ? " (capped)" : "");
     }
     p.what = std::move(what);
-    post(c, id, cmd, std::move(p));
+    r.post(cmd, std::move(p));
 }
 
-void CommandDesk::alarm_command(ClientConnection& c, const json& id, RtCommandKind kind) {
+void CommandDesk::alarm_command(const Requester& r, RtCommandKind kind) {
     std::string what =
-        std::string(kind == RtCommandKind::ack ? "ack" : "rearm") + " requested by " + c.who();
+        std::string(kind == RtCommandKind::ack ? "ack" : "rearm") + " requested by " + r.who;
     spdlog::info("{}", what);
-    if (!check_operator(c, id, what)) return;
+    if (!r.permit(what)) return;
     RtCommand cmd;
     cmd.kind = kind;
     Pending p;
     p.what = std::move(what);
-    post(c, id, cmd, std::move(p));
+    r.post(cmd, std::move(p));
 }
 
 void CommandDesk::post(ClientConnection& c, const json& id, RtCommand cmd, Pending p) {
@@ -184,6 +224,10 @@ void CommandDesk::drain_results() {
         }
         spdlog::info("{}: {} at t = {:.2f} s", p.what, r.ok ? "done" : "refused: " + outcome,
                      r.t_s);
+        if (p.remote) {
+            p.remote(r.ok ? RemoteOutcome::done : RemoteOutcome::refused, outcome);
+            continue;
+        }
         ClientConnection* client = hub_.find(p.client);
         if (!client) continue;
         --client->in_flight;

@@ -12,6 +12,7 @@
 #include "leakd/config/config_error.hpp"
 #include "leakd/daemon/config_fingerprint.hpp"
 #include "leakd/daemon/journal_sink.hpp"
+#include "leakd/daemon/modbus_sink.hpp"
 #include "leakd/daemon/recording_sink.hpp"
 #include "leakd/daemon/socket_sink.hpp"
 #include "leakd/daemon/status_report.hpp"
@@ -63,6 +64,10 @@ Supervisor::Supervisor(common::Config config, Overrides overrides, RtLoop& loop,
     sinks_.push_back(std::make_unique<SocketSink>(hub_, valves_));
     sinks_.push_back(std::make_unique<JournalSink>(config_, valves_));
     sinks_.push_back(std::make_unique<SystemdSink>(notifier_, loop_, daq_, config_));
+    sinks_.push_back(std::make_unique<ModbusSink>(
+        config_, valves_, events_, desk_,
+        loop_.options().simulated_clock ? loop_.period_s()
+                                        : loop_.period_s() / loop_.options().time_scale));
 
     start_wall_s_ = monotonic_s();
     running_sections_ = restart_sections(config_.path);
@@ -74,6 +79,8 @@ void Supervisor::open() {
     recorder_.open();
     if (recorder_.enabled()) spdlog::info("recording to {}", recorder_.path());
     hub_.open();
+    for (auto& sink : sinks_)
+        sink->open();
 }
 
 json Supervisor::hello() const {
@@ -227,6 +234,9 @@ void Supervisor::reload() {
     config_.daemon.log_file = fresh.daemon.log_file;
     config_.daemon.log_level = fresh.daemon.log_level;
     config_.recording = fresh.recording;
+    config_.modbus.allow_commands = fresh.modbus.allow_commands;
+    config_.modbus.allow_from = fresh.modbus.allow_from;
+    config_.modbus.allow_valve_tests = fresh.modbus.allow_valve_tests;
     desk_.reconfigure();
     logging_.reopen(config_.daemon);
     for (auto& sink : sinks_)

@@ -29,3 +29,13 @@ leakd_add_test(test_rt_syscalls SOURCES test_rt_syscalls.cpp LIBS leakd_daemon l
 # Serial: the abuse test asserts that no deadline is missed on the real clock.
 leakd_add_test(test_supervisor SOURCES test_supervisor.cpp test_sd_notify.cpp
                LIBS leakd_daemon yaml-cpp SERIAL)
+
+# The Modbus TCP server (docs/scada.md): its configuration, register map, allow-list, and the
+# server in-process against libmodbus' client and raw sockets.
+leakd_add_test(test_modbus
+  SOURCES
+    test_modbus_config.cpp
+    test_modbus_allow_list.cpp
+    test_modbus_register_map.cpp
+    test_modbus_server.cpp
+  LIBS leakd_daemon yaml-cpp PkgConfig::MODBUS)

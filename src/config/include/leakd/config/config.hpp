@@ -8,6 +8,7 @@
 
 #include "leakd/config/daemon_config.hpp"
 #include "leakd/config/daq_config.hpp"
+#include "leakd/config/modbus_config.hpp"
 #include "leakd/core/engine_config.hpp"
 #include "leakd/plant/plant_config.hpp"
 
@@ -29,6 +30,7 @@ struct Config {
     DaqConfig daq;              ///< section daq (hal/)
     DaemonConfig daemon;        ///< section daemon (leakd)
     RecordingConfig recording;  ///< section recording (leakd)
+    ModbusConfig modbus;        ///< section modbus (leakd, docs/scada.md)
     /// section plant (src/plant): absent in a real board's config; scenario.hpp's
     /// configured_plant() gives the prototype's plant then.
     std::optional<plant::PlantConfig> plant;

@@ -20,6 +20,8 @@ DaqConfig load_daq_section(std::optional<YamlMap> daq, const std::vector<ValveCo
 /// `daemon:` and `recording:` (optional: absent gives the defaults of daemon_config.hpp).
 DaemonConfig load_daemon_section(std::optional<YamlMap> daemon);
 RecordingConfig load_recording_section(std::optional<YamlMap> recording);
+/// `modbus:` (optional: absent gives the defaults of modbus_config.hpp: off).
+ModbusConfig load_modbus_section(std::optional<YamlMap> modbus);
 /// `plant:` (optional: absent gives nullopt); after pipe, valves and daq, which it builds on.
 std::optional<plant::PlantConfig> load_plant_section(std::optional<YamlMap> plant,
                                                      const Config& config);

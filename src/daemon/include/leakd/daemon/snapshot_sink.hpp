@@ -18,6 +18,9 @@ class SnapshotSink {
     SnapshotSink(const SnapshotSink&) = delete;
     SnapshotSink& operator=(const SnapshotSink&) = delete;
 
+    /// Before the first snapshot (Supervisor::open): sockets bound, threads started; throws
+    /// std::runtime_error naming what failed.
+    virtual void open() {}
     /// Every cycle's snapshot, in cycle order, none skipped (the ring may have dropped some
     /// on the real clock: Snapshot::snapshots_dropped counts them).
     virtual void on_snapshot(const Snapshot& s) = 0;
