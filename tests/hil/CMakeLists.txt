@@ -39,3 +39,11 @@ leakd_add_test(test_hil_socket_abuse SOURCES test_socket_abuse.cpp
                GTEST_MAIN)
 target_compile_definitions(test_hil_socket_abuse PRIVATE LEAKD_BIN="$<TARGET_FILE:leakd>")
 add_dependencies(test_hil_socket_abuse leakd)
+
+# SCADA through Modbus TCP (issue 15 §5, docs/scada.md): leakd on SimDaq with the simulated
+# clock, read and commanded by mbpoll and python3-pymodbus (tests/hil/modbus_client.py).
+leakd_add_test(test_hil_modbus_clients SOURCES test_modbus_clients.cpp leakd_process.cpp
+               LIBS nlohmann_json::nlohmann_json LABELS hil GTEST_MAIN)
+target_compile_definitions(test_hil_modbus_clients PRIVATE LEAKD_BIN="$<TARGET_FILE:leakd>"
+                           LEAKCTL_BIN="$<TARGET_FILE:leakctl>" LEAKSIM_BIN="$<TARGET_FILE:leaksim>")
+add_dependencies(test_hil_modbus_clients leakd leakctl leaksim)
