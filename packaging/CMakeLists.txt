@@ -56,6 +56,8 @@ install(DIRECTORY "${PROJECT_SOURCE_DIR}/config/scenarios" DESTINATION ${LEAKD_E
 
 # --- systemd: the unit, the users and groups, the state directory ---
 install(FILES systemd/leakd.service DESTINATION "${LEAKD_SYSTEMD_UNIT_DIR}")
+# The drop-in for Modbus TCP (docs/scada.md "Port 502"): an example, not enabled.
+install(FILES systemd/leakd-modbus.conf DESTINATION ${LEAKD_EXAMPLES_DIR})
 install(FILES sysusers.d/leakd.conf DESTINATION "${LEAKD_SYSUSERS_DIR}")
 install(FILES tmpfiles.d/leakd.conf DESTINATION "${LEAKD_TMPFILES_DIR}")
 
