@@ -45,13 +45,13 @@ add_dependencies(test_hil_socket_abuse leakd)
 leakd_add_test(test_hil_modbus_clients SOURCES test_modbus_clients.cpp leakd_process.cpp
                LIBS nlohmann_json::nlohmann_json LABELS hil GTEST_MAIN)
 target_compile_definitions(test_hil_modbus_clients PRIVATE LEAKD_BIN="$<TARGET_FILE:leakd>"
-                           LEAKCTL_BIN="$<TARGET_FILE:leakctl>" LEAKSIM_BIN="$<TARGET_FILE:leaksim>")
-add_dependencies(test_hil_modbus_clients leakd leakctl leaksim)
+                           LEAKCTL_BIN="$<TARGET_FILE:leakctl>")
+add_dependencies(test_hil_modbus_clients leakd leakctl)
 
 # The Modbus server abused on the real clock (issue 15 §4): alone, it counts deadline misses.
 leakd_add_test(test_hil_modbus_abuse SOURCES test_modbus_abuse.cpp leakd_process.cpp
                LIBS nlohmann_json::nlohmann_json PkgConfig::MODBUS Threads::Threads LABELS hil
                SERIAL GTEST_MAIN)
 target_compile_definitions(test_hil_modbus_abuse PRIVATE LEAKD_BIN="$<TARGET_FILE:leakd>"
-                           LEAKCTL_BIN="$<TARGET_FILE:leakctl>" LEAKSIM_BIN="$<TARGET_FILE:leaksim>")
+                           LEAKCTL_BIN="$<TARGET_FILE:leakctl>")
 add_dependencies(test_hil_modbus_abuse leakd leakctl)
