@@ -190,11 +190,12 @@ void ModbusServer::note(bool warning, std::string text) {
 void ModbusServer::run() {
     std::vector<pollfd> fds;
     while (!stopping_) {
-        fds.clear();
-        fds.push_back({listen_fd_, POLLIN, 0});
-        fds.push_back({wake_fd_, POLLIN, 0});
         const double now = monotonic_s();
-        double next_idle = now + 1.0;
+        const bool accepting = now >= accept_paused_until_;
+        fds.clear();
+        fds.push_back({listen_fd_, static_cast<short>(accepting ? POLLIN : 0), 0});
+        fds.push_back({wake_fd_, POLLIN, 0});
+        double next_idle = accepting ? now + 1.0 : accept_paused_until_;
         for (auto& c : clients_) {
             fds.push_back({c->fd, static_cast<short>(c->awaiting ? 0 : POLLIN), 0});
             next_idle = std::min(next_idle, c->last_request_s + config_.idle_timeout_s);
@@ -238,7 +239,15 @@ void ModbusServer::accept_all(double now) {
         socklen_t len = sizeof peer;
         const int fd = ::accept4(listen_fd_, reinterpret_cast<sockaddr*>(&peer), &len,
                                  SOCK_NONBLOCK | SOCK_CLOEXEC);
-        if (fd < 0) return;  // EAGAIN, or out of descriptors: the next round tries again
+        if (fd < 0) {
+            // Out of descriptors: the pending connection stays readable; without a pause the
+            // poll would spin on it.
+            if (errno == EMFILE || errno == ENFILE || errno == ENOBUFS || errno == ENOMEM) {
+                accept_paused_until_ = now + 0.1;
+                note(true, std::string("accept: ") + strerror(errno) + "; paused for 0.1 s");
+            }
+            return;
+        }
         const std::size_t open = static_cast<std::size_t>(std::count_if(
             clients_.begin(), clients_.end(), [](const auto& c) { return !c->closed; }));
         if (open >= static_cast<std::size_t>(config_.max_clients)) {

@@ -2,8 +2,8 @@
 // The Modbus register map of docs/scada.md: where each part of a snapshot goes among the input
 // registers, the discrete inputs and the coils, and the image of one cycle built from a
 // snapshot. Pure: no socket, no clock (the stale flag is the server's, at reply time). The
-// addresses here and the tables of docs/scada.md are one contract; tests check them against
-// each other (tests/unit/daemon/test_modbus_register_map.cpp).
+// addresses here and the tables of docs/scada.md are one contract: change both or neither
+// (tests/unit/daemon/test_modbus_register_map.cpp and tests/hil/modbus_client.py read them).
 
 #include <array>
 #include <cstddef>

@@ -111,6 +111,7 @@ class ModbusServer {
     std::vector<std::unique_ptr<Client>> clients_;
     std::uint64_t next_client_ = 1;
     std::uint64_t next_token_ = 1;
+    double accept_paused_until_ = 0.0;  ///< out of descriptors: accepting waits till then
 
     // Shared with the supervisor thread, under mutex_.
     std::mutex mutex_;
