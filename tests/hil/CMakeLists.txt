@@ -63,3 +63,18 @@ target_link_libraries(fleet_scale PRIVATE nlohmann_json::nlohmann_json PkgConfig
 target_compile_definitions(fleet_scale PRIVATE LEAKD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            LEAKD_BIN="$<TARGET_FILE:leakd>" LEAKCTL_BIN="$<TARGET_FILE:leakctl>")
 add_dependencies(fleet_scale leakd leakctl)
+# SCADA through Modbus TCP (issue 15 §5, docs/scada.md): leakd on SimDaq with the simulated
+# clock, read and commanded by mbpoll and python3-pymodbus (tests/hil/modbus_client.py).
+leakd_add_test(test_hil_modbus_clients SOURCES test_modbus_clients.cpp leakd_process.cpp
+               LIBS nlohmann_json::nlohmann_json LABELS hil GTEST_MAIN)
+target_compile_definitions(test_hil_modbus_clients PRIVATE LEAKD_BIN="$<TARGET_FILE:leakd>"
+                           LEAKCTL_BIN="$<TARGET_FILE:leakctl>")
+add_dependencies(test_hil_modbus_clients leakd leakctl)
+
+# The Modbus server abused on the real clock (issue 15 §4): alone, it counts deadline misses.
+leakd_add_test(test_hil_modbus_abuse SOURCES test_modbus_abuse.cpp leakd_process.cpp
+               LIBS nlohmann_json::nlohmann_json PkgConfig::MODBUS Threads::Threads LABELS hil
+               SERIAL GTEST_MAIN)
+target_compile_definitions(test_hil_modbus_abuse PRIVATE LEAKD_BIN="$<TARGET_FILE:leakd>"
+                           LEAKCTL_BIN="$<TARGET_FILE:leakctl>")
+add_dependencies(test_hil_modbus_abuse leakd leakctl)

@@ -38,6 +38,7 @@ Config load(YamlMap root) {
     c.daemon = load_daemon_section(root.optional_map("daemon"));
     c.recording = load_recording_section(root.optional_map("recording"));
     c.mqtt = load_mqtt_section(root.optional_map("mqtt"));
+    c.modbus = load_modbus_section(root.optional_map("modbus"));
     c.plant = load_plant_section(root.optional_map("plant"), c);
     root.finish();
 

@@ -34,3 +34,12 @@ leakd_add_test(test_supervisor SOURCES test_supervisor.cpp test_sd_notify.cpp
 leakd_add_test(test_mqtt_spool SOURCES test_mqtt_spool.cpp LIBS leakd_daemon)
 # Two instances never share a DAQ channel (docs/fleet.md "Instances").
 leakd_add_test(test_daq_channel_lock SOURCES test_daq_channel_lock.cpp LIBS leakd_daemon)
+# The Modbus TCP server (docs/scada.md): its configuration, register map, allow-list, and the
+# server in-process against libmodbus' client and raw sockets.
+leakd_add_test(test_modbus
+  SOURCES
+    test_modbus_config.cpp
+    test_modbus_allow_list.cpp
+    test_modbus_register_map.cpp
+    test_modbus_server.cpp
+  LIBS leakd_daemon yaml-cpp PkgConfig::MODBUS)

@@ -22,6 +22,8 @@ DaemonConfig load_daemon_section(std::optional<YamlMap> daemon);
 RecordingConfig load_recording_section(std::optional<YamlMap> recording);
 /// `mqtt:` (optional: absent gives the defaults of mqtt_config.hpp, publishing nothing).
 MqttConfig load_mqtt_section(std::optional<YamlMap> mqtt);
+/// `modbus:` (optional: absent gives the defaults of modbus_config.hpp: off).
+ModbusConfig load_modbus_section(std::optional<YamlMap> modbus);
 /// `plant:` (optional: absent gives nullopt); after pipe, valves and daq, which it builds on.
 std::optional<plant::PlantConfig> load_plant_section(std::optional<YamlMap> plant,
                                                      const Config& config);
