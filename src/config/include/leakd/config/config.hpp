@@ -8,8 +8,8 @@
 
 #include "leakd/config/daemon_config.hpp"
 #include "leakd/config/daq_config.hpp"
-#include "leakd/config/mqtt_config.hpp"
 #include "leakd/config/modbus_config.hpp"
+#include "leakd/config/mqtt_config.hpp"
 #include "leakd/core/engine_config.hpp"
 #include "leakd/plant/plant_config.hpp"
 
