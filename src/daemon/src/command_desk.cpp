@@ -70,7 +70,7 @@ CommandDesk::Requester CommandDesk::socket_requester(ClientConnection& c, const 
 CommandDesk::Requester CommandDesk::remote_requester(RemoteRequest rq) {
     Requester r;
     r.who = rq.who;
-    r.permit = [this, refusal = rq.not_permitted, done = rq.done](const std::string& what) {
+    r.permit = [refusal = rq.not_permitted, done = rq.done](const std::string& what) {
         if (refusal.empty()) return true;
         spdlog::warn("{} refused: {}", what, refusal);
         done(RemoteOutcome::not_permitted, refusal);
