@@ -2,6 +2,11 @@
 
 #include "leakd/config/mqtt_config.hpp"
 
+#include <cerrno>
+#include <cstring>
+#include <fcntl.h>
+#include <unistd.h>
+
 #include "leakd/config/config_sections.hpp"
 
 namespace leakd::common {
@@ -29,6 +34,39 @@ std::string topic_level(YamlMap& m, const std::string& key, bool required) {
     return v;
 }
 
+/// The password from `password_file`: its first line, without the line's end. Read when the
+/// configuration is read, so that an unreadable file stops leakd at start, naming the file.
+std::string read_password_file(YamlMap& m, const std::string& path) {
+    if (path.empty()) m.fail("password_file", "must not be empty");
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0)
+        m.fail("password_file", "cannot read '" + path + "': " + std::strerror(errno) +
+                                    " (leakd runs as the user leakd: root:leakd, mode 0640)");
+    std::string text;
+    char buf[4096];
+    for (;;) {
+        const ssize_t n = ::read(fd, buf, sizeof buf);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) {
+            const int e = errno;
+            ::close(fd);
+            m.fail("password_file", "cannot read '" + path + "': " + std::strerror(e));
+        }
+        if (n == 0) break;
+        text.append(buf, static_cast<std::size_t>(n));
+        if (text.size() > 65536) {
+            ::close(fd);
+            m.fail("password_file", "'" + path + "' is longer than 64 KiB: not a password file");
+        }
+    }
+    ::close(fd);
+    std::string password = text.substr(0, text.find('\n'));
+    if (!password.empty() && password.back() == '\r') password.pop_back();
+    if (password.empty())
+        m.fail("password_file", "'" + path + "' holds no password on its first line");
+    return password;
+}
+
 }  // namespace
 
 MqttConfig load_mqtt_section(std::optional<YamlMap> section) {
@@ -46,8 +84,14 @@ MqttConfig load_mqtt_section(std::optional<YamlMap> section) {
     if (c.client_id.size() > 256) m.fail("client_id", "is longer than 256 bytes");
     c.username = m.string("username", c.username);
     c.password = m.string("password", c.password);
+    if (m.has("password_file")) {
+        if (m.has("password")) m.fail("password_file", "and mqtt.password exclude each other");
+        c.password_file = m.string("password_file");
+        c.password = read_password_file(m, c.password_file);
+    }
     if (!c.password.empty() && c.username.empty())
-        m.fail("password", "is given without a username");
+        m.fail(m.has("password_file") ? "password_file" : "password",
+               "is given without a username");
     if (auto t = m.optional_map("tls")) {
         c.tls.ca_file = t->string("ca_file", c.tls.ca_file);
         c.tls.cert_file = t->string("cert_file", c.tls.cert_file);

@@ -124,8 +124,30 @@ void MqttPublisher::publish_cb(mosquitto*, void* self, int mid) {
     static_cast<MqttPublisher*>(self)->on_publish(mid);
 }
 
+void MqttPublisher::log_cb(mosquitto*, void* self, int level, const char* text) {
+    // The library says why a TLS handshake failed only here ("OpenSSL Error[0]: error:0A000086:
+    // SSL routines::certificate verify failed"); its return code says "A TLS error occurred".
+    if ((level & MOSQ_LOG_ERR) != 0 && text != nullptr)
+        static_cast<MqttPublisher*>(self)->lib_error_ = text;
+}
+
+std::string MqttPublisher::explain(int rc) const {
+    std::string why = mosq_error(rc);
+    if (rc != MOSQ_ERR_TLS) return why;
+    std::string detail = lib_error_;
+    if (const auto colon = detail.find("]: ");
+        detail.rfind("OpenSSL Error[", 0) == 0 && colon != std::string::npos)
+        detail.erase(0, colon + 3);
+    why = "TLS error" + (detail.empty() ? std::string() : ": " + detail);
+    if (detail.find("certificate verify failed") != std::string::npos)
+        why += "; the broker's certificate is not signed by mqtt.tls.ca_file (" +
+               config_.tls.ca_file + ") or does not name " + config_.host;
+    return why;
+}
+
 void MqttPublisher::connect() {
     refused_.clear();
+    lib_error_.clear();
     mosq_ = mosquitto_new(config_.client_id.c_str(), true, this);
     if (!mosq_) {
         drop("mosquitto_new failed: " + std::string(std::strerror(errno)));
@@ -134,6 +156,7 @@ void MqttPublisher::connect() {
     mosquitto_connect_callback_set(mosq_, connect_cb);
     mosquitto_disconnect_callback_set(mosq_, disconnect_cb);
     mosquitto_publish_callback_set(mosq_, publish_cb);
+    mosquitto_log_callback_set(mosq_, log_cb);
     mosquitto_int_option(mosq_, MOSQ_OPT_PROTOCOL_VERSION, MQTT_PROTOCOL_V311);
     mosquitto_int_option(mosq_, MOSQ_OPT_TCP_NODELAY, 1);
     // Ours is the only in-flight window (max_inflight): the library's would queue behind it.
@@ -155,7 +178,7 @@ void MqttPublisher::connect() {
         rc =
             mosquitto_connect_async(mosq_, config_.host.c_str(), config_.port, config_.keepalive_s);
     if (rc != MOSQ_ERR_SUCCESS) {
-        drop(mosq_error(rc));
+        drop(explain(rc));
         return;
     }
     attempt_deadline_s_ = now_s() + config_.connect_timeout_s;
@@ -164,6 +187,12 @@ void MqttPublisher::connect() {
 void MqttPublisher::on_connect(int rc) {
     if (rc != 0) {
         refused_ = std::string("refused: ") + mosquitto_connack_string(rc);
+        // 4: bad user name or password; 5: not authorised (mosquitto's answer to either).
+        if (rc == 4 || rc == 5)
+            refused_ += config_.username.empty()
+                            ? " (the broker wants mqtt.username and mqtt.password)"
+                            : " (check mqtt.username '" + config_.username +
+                                  "' and its password, and the broker's ACL)";
         return;
     }
     session_up_ = true;
@@ -299,7 +328,7 @@ void MqttPublisher::run() {
         if (!refused_.empty())
             drop(refused_);
         else if (rc != MOSQ_ERR_SUCCESS)
-            drop(mosq_error(rc));
+            drop(explain(rc));
         else if (!session_up_ && now > attempt_deadline_s_)
             drop("no answer within mqtt.connect_timeout_s");
     }

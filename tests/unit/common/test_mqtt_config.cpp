@@ -1,9 +1,11 @@
 // The `mqtt:` section (docs/configuration.md "mqtt"): its defaults, and a site or pipeline that
 // is not one MQTT topic level refused with file, line, key and value.
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <unistd.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -76,6 +78,42 @@ TEST(MqttConfig, TlsAndCredentialsAreChecked) {
     EXPECT_EQ(error_of(prototype_with("mqtt:\n  reconnect_min_s: 5\n  reconnect_max_s: 1\n")).key(),
               "mqtt.reconnect_max_s");
     EXPECT_EQ(error_of(prototype_with("mqtt:\n  prot: 1883\n")).key(), "mqtt.prot");
+}
+
+TEST(MqttConfig, ThePasswordComesFromPasswordFile) {
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("leakd-test-mqtt-password-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    const std::string file = (dir / "north.mqtt-password").string();
+    std::ofstream(file) << "s3cret word\r\nsecond line ignored\n";
+    const auto c =
+        parse_config(prototype_with("mqtt:\n  username: north\n  password_file: " + file + "\n"),
+                     "test.yaml")
+            .mqtt;
+    EXPECT_EQ(c.password, "s3cret word");
+    EXPECT_EQ(c.password_file, file);
+
+    // Unreadable: the key, its line, the file and the reason.
+    const std::string missing = (dir / "nosuch").string();
+    const std::string text =
+        prototype_with("mqtt:\n  username: north\n  password_file: " + missing + "\n");
+    auto e = error_of(text);
+    EXPECT_EQ(e.key(), "mqtt.password_file");
+    EXPECT_EQ(e.where().line, line_of(text, "password_file:"));
+    EXPECT_THAT(e.what(), HasSubstr("cannot read '" + missing + "': No such file or directory"));
+
+    std::ofstream(dir / "empty") << "\n";
+    e = error_of(prototype_with(
+        "mqtt:\n  username: north\n  password_file: " + (dir / "empty").string() + "\n"));
+    EXPECT_EQ(e.key(), "mqtt.password_file");
+    EXPECT_THAT(e.what(), HasSubstr("holds no password"));
+    e = error_of(
+        prototype_with("mqtt:\n  username: north\n  password: x\n  password_file: " + file + "\n"));
+    EXPECT_EQ(e.key(), "mqtt.password_file");
+    EXPECT_THAT(e.what(), HasSubstr("exclude each other"));
+    EXPECT_EQ(error_of(prototype_with("mqtt:\n  password_file: " + file + "\n")).key(),
+              "mqtt.password_file");
+    std::filesystem::remove_all(dir);
 }
 
 }  // namespace

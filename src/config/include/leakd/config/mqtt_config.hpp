@@ -24,9 +24,10 @@ struct MqttConfig {
     std::string topic_prefix = "leakd";
     std::string site;
     std::string pipeline;
-    std::string client_id;  ///< empty: leakd-<site>-<pipeline>
-    std::string username;   ///< empty: no authentication
-    std::string password;
+    std::string client_id;      ///< empty: leakd-<site>-<pipeline>
+    std::string username;       ///< empty: no authentication
+    std::string password;       ///< from `password` or the first line of `password_file`
+    std::string password_file;  ///< empty: none; read when the configuration is read
     MqttTlsConfig tls;
     int keepalive_s = 30;
     double connect_timeout_s = 10.0;  ///< a connection not accepted by then is retried

@@ -67,12 +67,16 @@ class MqttPublisher {
     void send_pending();
     void on_connect(int rc);
     void on_publish(int mid);
+    /// What went wrong, for the log and `last_error`: libmosquitto's code, the TLS library's
+    /// own words (logged through the log callback) and what to check in the configuration.
+    [[nodiscard]] std::string explain(int rc) const;
     void wake();
     [[nodiscard]] double backoff_s() const;
 
     static void connect_cb(mosquitto*, void* self, int rc);
     static void disconnect_cb(mosquitto*, void* self, int rc);
     static void publish_cb(mosquitto*, void* self, int mid);
+    static void log_cb(mosquitto*, void* self, int level, const char* text);
 
     common::MqttConfig config_;
     MqttSpool& spool_;
@@ -98,6 +102,7 @@ class MqttPublisher {
     mosquitto* mosq_ = nullptr;
     bool session_up_ = false;  ///< CONNACK accepted on this connection
     std::string refused_;      ///< set by a callback: the connection is to be dropped
+    std::string lib_error_;    ///< libmosquitto's last error message on this connection
     double attempt_deadline_s_ = 0.0;
     double next_attempt_s_ = 0.0;
     int failures_ = 0;
