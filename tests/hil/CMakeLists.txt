@@ -49,6 +49,16 @@ target_compile_definitions(test_hil_mqtt PRIVATE LEAKD_BIN="$<TARGET_FILE:leakd>
                            LEAKCTL_BIN="$<TARGET_FILE:leakctl>")
 add_dependencies(test_hil_mqtt leakd leakctl)
 
+# TLS (a throw-away CA, server and client certificates) and a password against a real mosquitto
+# (issue 16 §2, docs/fleet.md "Security"). The refused cases assert that no deadline is missed on
+# the real clock: alone.
+leakd_add_test(test_hil_mqtt_tls SOURCES test_mqtt_tls.cpp mqtt_broker.cpp leakd_process.cpp
+               LIBS nlohmann_json::nlohmann_json PkgConfig::MOSQUITTO Threads::Threads LABELS hil
+               SERIAL_TESTS "MqttTlsRefused.*" GTEST_MAIN)
+target_compile_definitions(test_hil_mqtt_tls PRIVATE LEAKD_BIN="$<TARGET_FILE:leakd>"
+                           LEAKCTL_BIN="$<TARGET_FILE:leakctl>")
+add_dependencies(test_hil_mqtt_tls leakd leakctl)
+
 # leakctl --instance (issue 16 §1).
 leakd_add_test(test_hil_instances SOURCES test_instances.cpp leakd_process.cpp
                LIBS nlohmann_json::nlohmann_json LABELS hil GTEST_MAIN)

@@ -42,11 +42,11 @@ int free_port() {
     return ntohs(a.sin_port);
 }
 
-Broker::Broker(const std::string& d, bool start_now)
+Broker::Broker(const std::string& d, bool start_now, const std::string& security)
     : dir(d), log(d + "/mosquitto.log"), port_(free_port()) {
     std::ofstream(dir + "/mosquitto.conf")
         << "listener " << port_ << " 127.0.0.1\n"
-        << "allow_anonymous true\n"
+        << (security.empty() ? std::string("allow_anonymous true\n") : security)
         << "persistence true\npersistence_location " << dir << "/\n"
         << "autosave_interval 1\n"
         // As root, mosquitto would switch to the user `mosquitto`, who cannot write here.
@@ -88,10 +88,18 @@ void Broker::stop() {
     pid_ = -1;
 }
 
-Subscriber::Subscriber(int port, std::string pattern, std::string client_id, bool clean_session)
+Subscriber::Subscriber(int port, std::string pattern, std::string client_id, bool clean_session,
+                       const SubscriberAuth& auth)
     : pattern_(std::move(pattern)) {
     mosquitto_lib_init();
     mosq_ = mosquitto_new(client_id.empty() ? nullptr : client_id.c_str(), clean_session, this);
+    if (!auth.username.empty())
+        mosquitto_username_pw_set(mosq_, auth.username.c_str(),
+                                  auth.password.empty() ? nullptr : auth.password.c_str());
+    if (!auth.ca_file.empty())
+        mosquitto_tls_set(mosq_, auth.ca_file.c_str(), nullptr,
+                          auth.cert_file.empty() ? nullptr : auth.cert_file.c_str(),
+                          auth.key_file.empty() ? nullptr : auth.key_file.c_str(), nullptr);
     mosquitto_connect_callback_set(mosq_, on_connect);
     mosquitto_subscribe_callback_set(mosq_, on_subscribe);
     mosquitto_message_callback_set(mosq_, on_message);
@@ -107,6 +115,11 @@ Subscriber::~Subscriber() {
 }
 
 void Subscriber::on_connect(mosquitto* m, void* self, int rc) {
+    {
+        auto* s = static_cast<Subscriber*>(self);
+        const std::scoped_lock lock(s->mutex_);
+        s->connack_ = rc;
+    }
     if (rc == 0)
         mosquitto_subscribe(m, nullptr, static_cast<Subscriber*>(self)->pattern_.c_str(), 1);
 }
@@ -151,6 +164,11 @@ std::vector<MqttMessage> Subscriber::messages() const {
 bool Subscriber::subscribed() const {
     const std::scoped_lock lock(mutex_);
     return subscribed_;
+}
+
+int Subscriber::connack() const {
+    const std::scoped_lock lock(mutex_);
+    return connack_;
 }
 
 std::vector<MqttMessage> of_kind(const std::vector<MqttMessage>& all, const std::string& kind,

@@ -23,8 +23,11 @@ int free_port();
 
 class Broker {
   public:
-    /// Writes `dir`/mosquitto.conf; starts the broker unless `start_now` is false.
-    explicit Broker(const std::string& dir, bool start_now = true);
+    /// Writes `dir`/mosquitto.conf; starts the broker unless `start_now` is false. `security`:
+    /// the listener's TLS and authentication lines (cafile, password_file, allow_anonymous
+    /// false...); empty: plain TCP, anonymous.
+    explicit Broker(const std::string& dir, bool start_now = true,
+                    const std::string& security = "");
     ~Broker();
     Broker(const Broker&) = delete;
     Broker& operator=(const Broker&) = delete;
@@ -51,13 +54,18 @@ struct MqttMessage {
     double received_unix = 0;  ///< when it arrived (wall clock)
 };
 
+/// A subscriber's credentials and TLS (empty: none; a CA file turns TLS on).
+struct SubscriberAuth {
+    std::string username{}, password{}, ca_file{}, cert_file{}, key_file{};
+};
+
 class Subscriber {
   public:
     /// Connects (and reconnects, whenever the broker is back) to 127.0.0.1:`port` and
     /// subscribes to `pattern` at QoS 1. `clean_session` false: a persistent session, whose
     /// QoS 1 messages the broker keeps while the subscriber is away.
-    Subscriber(int port, std::string pattern, std::string client_id = "",
-               bool clean_session = true);
+    Subscriber(int port, std::string pattern, std::string client_id = "", bool clean_session = true,
+               const SubscriberAuth& auth = {});
     ~Subscriber();
     Subscriber(const Subscriber&) = delete;
     Subscriber& operator=(const Subscriber&) = delete;
@@ -67,6 +75,8 @@ class Subscriber {
                   double timeout_s);
     [[nodiscard]] std::vector<MqttMessage> messages() const;
     [[nodiscard]] bool subscribed() const;
+    /// The last CONNACK code (-1 before any): 0 accepted, 5 not authorised...
+    [[nodiscard]] int connack() const;
 
   private:
     static void on_connect(mosquitto*, void* self, int rc);
@@ -78,6 +88,7 @@ class Subscriber {
     mutable std::mutex mutex_;
     std::vector<MqttMessage> messages_;
     bool subscribed_ = false;
+    int connack_ = -1;
 };
 
 /// The messages on a topic ending in `/kind` for pipeline `pipeline` ("" any).

@@ -4,8 +4,8 @@
 // delivered once it is back, with its plant time; the spool outliving a SIGKILL of leakd; the
 // last will after a SIGKILL; a pipeline's name that is not one topic level refused.
 //
-// The outage lasts LEAKD_MQTT_OUTAGE_S seconds (default 15 in CI; the 60 by hand:
-// docs/fleet.md "Tests").
+// The outage lasts LEAKD_MQTT_OUTAGE_S seconds: the 60 by default (docs/fleet.md
+// "Tests"); shorter by hand when developing.
 
 #include <algorithm>
 #include <chrono>
@@ -205,7 +205,7 @@ TEST(MqttFleet, ThreeInstancesOneSubscriberSeesAllAndTheLeak) {
 
 TEST(MqttOutage, AnAlarmDuringAnOutageArrivesAfterTheBrokerIsBack) {
     const char* env = std::getenv("LEAKD_MQTT_OUTAGE_S");
-    const double outage_s = env ? std::atof(env) : 15.0;
+    const double outage_s = env ? std::atof(env) : 60.0;
     TempDir bdir, dir;
     Broker broker(bdir.path);
     ASSERT_TRUE(broker.running()) << read_text(broker.log);
