@@ -58,6 +58,8 @@ install(DIRECTORY "${PROJECT_SOURCE_DIR}/config/scenarios" DESTINATION ${LEAKD_E
 install(FILES systemd/leakd.service systemd/leakd@.service DESTINATION "${LEAKD_SYSTEMD_UNIT_DIR}")
 # The drop-in for Modbus TCP (docs/scada.md "Port 502"): an example, not enabled.
 install(FILES systemd/leakd-modbus.conf DESTINATION ${LEAKD_EXAMPLES_DIR})
+# The drop-in for MQTT (docs/fleet.md "Instances"): an example, not enabled.
+install(FILES systemd/leakd-mqtt.conf DESTINATION ${LEAKD_EXAMPLES_DIR})
 install(FILES sysusers.d/leakd.conf DESTINATION "${LEAKD_SYSUSERS_DIR}")
 install(FILES tmpfiles.d/leakd.conf DESTINATION "${LEAKD_TMPFILES_DIR}")
 
