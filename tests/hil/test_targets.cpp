@@ -127,8 +127,12 @@ INSTANTIATE_TEST_SUITE_P(
                     Instruments{"config/scenarios/instruments/held.yaml", false, true},
                     Instruments{"config/scenarios/instruments/damped-meters.yaml", false, true},
                     Instruments{"config/scenarios/instruments/warming.yaml", true, true},
-                    // Not within the position targets (the warming without temperatures:
-                    // docs/accuracy.md §5), but its interval must say so.
+                    // Without the temperatures the level's slope after the alarm is fitted
+                    // (docs/algorithm.md, "The level's slope after the alarm"): 0.67 m and
+                    // 1.44 m worst for these three seeds.
+                    Instruments{"config/scenarios/instruments/warming.yaml", false, true},
+                    // Not within the position targets (1.5 m for 2 % leaks: docs/accuracy.md
+                    // §5), but its interval must say so.
                     Instruments{"config/scenarios/instruments/combined.yaml", false, true, false}));
 
 class LeakFreeInstruments : public testing::TestWithParam<Instruments> {};

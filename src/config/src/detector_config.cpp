@@ -118,7 +118,8 @@ void load_detector_section(YamlMap d, core::EngineConfig& e) {
             l->choice<core::LevelTrend>("level_trend", e.learning_level_trend,
                                         {{"off", core::LevelTrend::off},
                                          {"widen", core::LevelTrend::widen},
-                                         {"extrapolate", core::LevelTrend::extrapolate}});
+                                         {"extrapolate", core::LevelTrend::extrapolate},
+                                         {"fit", core::LevelTrend::fit}});
         e.adaptive_threshold = l->boolean("adaptive_threshold", e.adaptive_threshold);
         if (l->has("threshold_floor"))
             l->fail("threshold_floor",

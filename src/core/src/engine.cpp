@@ -256,7 +256,12 @@ Estimate Engine::step(const Sample& s) {
                     const double dt = std::max(0.0, s.t_s - learnt_.level_time_s);
                     const bool extrapolate =
                         config_.learning_level_trend == LevelTrend::extrapolate;
-                    const double var = extrapolate ? lf.variance(dt) : lf.frozen_variance(dt);
+                    const bool fitted = config_.learning_level_trend == LevelTrend::fit;
+                    // Fitted, the slope's uncertainty is the fit's; the level's at its data
+                    // and its random walk since remain.
+                    const double var = extrapolate ? lf.variance(dt)
+                                       : fitted ? std::max(lf.c0, lf.variance(dt) - lf.c2 * dt * dt)
+                                                : lf.frozen_variance(dt);
                     if (learnt_.valid && learnt_.level > 0.0 && std::isfinite(var)) {
                         steady_.set_law_uncertainty(std::sqrt(var) / learnt_.level);
                         if (extrapolate) steady_.set_level_factor(lf.mean(dt) / learnt_.level);
@@ -271,7 +276,7 @@ Estimate Engine::step(const Sample& s) {
                                       learnt_.flow_offset_drift *
                                           std::max(0.0, s.t_s - learnt_.flow_offset_time_s)));
                     if (deciding && k_ > isolate_from_ && !bridged)
-                        steady_.add(q_in, q_out, h_in, h_out, block);
+                        steady_.add(q_in, q_out, h_in, h_out, block, s.t_s);
                     if (decided)
                         steady_.decide(steadiness_.decided_block(), steadiness_.decided_steady());
                 }
@@ -375,6 +380,14 @@ void Engine::raise_alarm(double t_s) {
         steady_.start(use_law_ ? law_ : FrictionLaw::constant_f(friction_frozen_), flow_offset(),
                       rel, offset_std);
         if (learnt) steady_.set_uncertainty_dof(learnt_.level_dof, learnt_.offset_dof);
+        const LevelForecast& lf = learnt_.level_forecast;
+        // The slope after the alarm is fitted; the learnt one is its prior, with its variance
+        // and its square (a slope from minutes of data is not told from none: docs/algorithm.md,
+        // "The level's slope after the alarm").
+        if (learnt && config_.learning_level_trend == LevelTrend::fit && learnt_.level > 0.0)
+            steady_.set_slope_prior(
+                learnt_.level_time_s, lf.slope / learnt_.level,
+                (lf.c2 + lf.slope * lf.slope) / (learnt_.level * learnt_.level));
     }
     state_ = EngineState::leak;
     isolate_from_ = k_ + settle_samples_;

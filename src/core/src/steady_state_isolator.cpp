@@ -34,9 +34,14 @@ void SteadyStateIsolator::start(const FrictionLaw& law, double flow_offset_m3s,
     closed_ = {};
     used_ = 0;
     leak_total_ = 0.0;
-    b_a_ = b_h_ = b_f_ = 0.0;
+    b_a_ = b_h_ = b_f_ = b_g_ = 0.0;
     b_n_ = batches_ = 0;
     batch_mean_ = batch_m2_ = 0.0;
+    fit_slope_ = false;
+    t0_ = beta0_ = beta_var_ = 0.0;
+    fit_ = {};
+    n_rows_ = 0;
+    inflation_ = 1.0;
 }
 
 SteadyStateIsolator::Sums SteadyStateIsolator::sums() const {
@@ -61,7 +66,7 @@ void SteadyStateIsolator::interrupt() {
 }
 
 void SteadyStateIsolator::add(double q_in, double q_out, double h_in, double h_out,
-                              std::uint64_t block) {
+                              std::uint64_t block, double t_s) {
     if (!active_) return;
     Block& b = pending_[block % pending_.size()];
     if (b.id != block) b = {.id = block};
@@ -75,6 +80,7 @@ void SteadyStateIsolator::add(double q_in, double q_out, double h_in, double h_o
     b.h += h_in - h_out;
     b.f += f_out;
     b.leak += qi - qo;
+    b.g += (t_s - t0_) * (h_in - h_out);
     ++b.n;
 }
 
@@ -104,8 +110,15 @@ void SteadyStateIsolator::commit(const Block& b) {
     b_a_ += b.a;
     b_h_ += b.h;
     b_f_ += b.f;
+    b_g_ += b.g;
     b_n_ += b.n;
     if (b_n_ >= batch_samples_) {
+        add_fit_batch(fit_, b_a_, b_g_, b_h_ - p_.length_m * b_f_, b_n_);
+        if (fit_slope_ && n_rows_ < rows_.size()) {
+            const double n = static_cast<double>(b_n_);
+            rows_[n_rows_++] = {b_a_ / n, b_g_ / n, (b_h_ - p_.length_m * b_f_) / n, n};
+            update_inflation();
+        }
         if (b_a_ > 0.0) {
             // The batch's ratio of means (no errors-in-variables bias either).
             const double z = (b_h_ - p_.length_m * b_f_) / b_a_;
@@ -114,12 +127,115 @@ void SteadyStateIsolator::commit(const Block& b) {
             batch_mean_ += d / static_cast<double>(batches_);
             batch_m2_ += d * (z - batch_mean_);
         }
-        b_a_ = b_h_ = b_f_ = 0.0;
+        b_a_ = b_h_ = b_f_ = b_g_ = 0.0;
         b_n_ = 0;
     }
 }
 
+void SteadyStateIsolator::add_fit_batch(FitSums& s, double a, double g, double y, std::size_t n) {
+    if (n == 0) return;
+    // n·x̄·ȳ = (Σx)(Σy)/n: each batch weighs by its samples.
+    const double w = 1.0 / static_cast<double>(n);
+    s.aa += a * a * w;
+    s.ag += a * g * w;
+    s.gg += g * g * w;
+    s.ay += a * y * w;
+    s.gy += g * y * w;
+    s.yy += y * y * w;
+    ++s.batches;
+}
+
+void SteadyStateIsolator::update_inflation() {
+    // Slow noise (a real meter's or a pump's wander) leaves the batch residuals correlated, and
+    // their variance then understates the noise of the fit, the more so as the fitted slope
+    // carries z back to τ = 0 (A4). With an AR(1) correlation ρ of the batch residuals, the
+    // estimator's variance is Σ_ij c_i c_j σ_i σ_j ρ^|i−j| (c_i the weight of batch i in z),
+    // against Σ_i c_i² σ_i² for independent batches: their ratio scales the fit's variance.
+    inflation_ = 1.0;
+    const FitSums& s = fit_;
+    const double det0 = s.aa * s.gg - s.ag * s.ag;
+    if (n_rows_ < 6 || !(det0 > 1e-12 * s.aa * s.gg)) return;
+    const double z = (s.gg * s.ay - s.ag * s.gy) / det0;
+    const double beta = (s.aa * s.gy - s.ag * s.ay) / det0;
+    double e_prev = 0.0, lag = 0.0, sq = 0.0, rss = 0.0;
+    for (std::size_t i = 0; i < n_rows_; ++i) {
+        const Row& r = rows_[i];
+        // Standardised residuals: batch means of n samples carry σ²/n.
+        const double e = (r.y - z * r.a - beta * r.g) * std::sqrt(r.n);
+        if (i > 0) lag += e * e_prev;
+        sq += e * e;
+        rss += e * e;
+        e_prev = e;
+    }
+    if (!(sq > 0.0)) return;
+    // The lag-1 estimate from n residuals is low by about (1 + 3ρ)/n (Kendall, 1954).
+    const double n = static_cast<double>(n_rows_);
+    const double r1 = lag / sq;
+    const double rho = std::clamp(r1 + (1.0 + 3.0 * r1) / n, 0.0, 0.9);
+    if (rho <= 0.0) return;
+    // The weights of the batches in z, for the estimator with the prior's λ.
+    const double sigma2 = rss / (n - 2.0);
+    const double lambda = beta_var_ > 0.0 ? sigma2 / beta_var_ : 1e300;
+    const double gl = s.gg + std::min(lambda, 1e300);
+    const double det = s.aa * gl - s.ag * s.ag;
+    if (!(det > 0.0)) return;
+    // Row of M⁻¹ for z: (gl, −ag)/det; c_i = n_i·(gl·a_i − ag·g_i)/det, σ_i = 1/√n_i.
+    double independent = 0.0, correlated = 0.0;
+    double carry = 0.0;  // Σ_{j<i} c_j σ_j ρ^{i−j}
+    for (std::size_t i = 0; i < n_rows_; ++i) {
+        const Row& r = rows_[i];
+        const double cs = std::sqrt(r.n) * (gl * r.a - s.ag * r.g) / det;  // c_i·σ_i
+        independent += cs * cs;
+        carry *= rho;
+        correlated += cs * cs + 2.0 * cs * carry;
+        carry += cs;
+    }
+    if (independent > 0.0 && correlated > independent) inflation_ = correlated / independent;
+}
+
+SteadyStateIsolator::Fit SteadyStateIsolator::fit() const {
+    Fit r;
+    FitSums s = fit_;
+    add_fit_batch(s, b_a_, b_g_, b_h_ - p_.length_m * b_f_, b_n_);
+    if (!fit_slope_ || !(s.aa > 0.0)) return r;
+    // Weighted least squares of the batch means, y = z·a + β·g, with β's prior N(β0, V0)
+    // (docs/algorithm.md, "The level's slope after the alarm", (A1)–(A3)). The prior weighs
+    // against the data by λ = σ²/V0, σ² the residuals' variance per sample weight, which
+    // takes an unconstrained fit of at least four batches.
+    auto rss = [&](double z, double beta) {
+        return std::max(0.0, s.yy - 2.0 * z * s.ay - 2.0 * beta * s.gy + z * z * s.aa +
+                                 2.0 * z * beta * s.ag + beta * beta * s.gg);
+    };
+    const double det0 = s.aa * s.gg - s.ag * s.ag;
+    if (s.batches >= 4 && det0 > 1e-12 * s.aa * s.gg) {
+        const double z_free = (s.gg * s.ay - s.ag * s.gy) / det0;
+        const double b_free = (s.aa * s.gy - s.ag * s.ay) / det0;
+        const double sigma2 = inflation_ * rss(z_free, b_free) / static_cast<double>(s.batches - 2);
+        const double lambda =
+            beta_var_ > 0.0 ? sigma2 / beta_var_ : std::numeric_limits<double>::infinity();
+        if (std::isfinite(lambda)) {
+            const double gl = s.gg + lambda;
+            const double det = s.aa * gl - s.ag * s.ag;  // (A2)
+            r.z = (gl * s.ay - s.ag * (s.gy + lambda * beta0_)) / det;
+            r.beta = (s.aa * (s.gy + lambda * beta0_) - s.ag * s.ay) / det;
+            r.z_var = sigma2 * gl / det;  // (A3)
+        } else {
+            r.beta = beta0_;
+            r.z = (s.ay - beta0_ * s.ag) / s.aa;
+            r.z_var = sigma2 / s.aa;
+        }
+        r.dof = s.batches - 2;
+        return r;
+    }
+    // Too few batches for the residuals' variance: the slope is the prior's; the noise is the
+    // batch positions' spread (ci95) and the prior's variance moves z by dz/dβ = −S_ag/S_aa.
+    r.beta = beta0_;
+    r.z = (s.ay - beta0_ * s.ag) / s.aa;
+    return r;
+}
+
 double SteadyStateIsolator::position() const {
+    if (fit_slope_) return fit().z;
     const Sums s = sums();
     if (!(s.aa > 0.0)) return std::numeric_limits<double>::quiet_NaN();
     return (s.ah - p_.length_m * s.af) / s.aa;
@@ -143,7 +259,8 @@ double t975_of(double dof) {
 double SteadyStateIsolator::ci95() const {
     const Sums s = sums();
     if (!(s.aa > 0.0)) return std::numeric_limits<double>::quiet_NaN();
-    const double z = (s.ah - p_.length_m * s.af) / s.aa;
+    const Fit slope_fit = fit();
+    const double z = fit_slope_ ? slope_fit.z : (s.ah - p_.length_m * s.af) / s.aa;
     const double whole_pipe = std::max({std::abs(z), std::abs(p_.length_m - z), p_.length_m});
     // Noise: the spread of the batch positions over √(number of batches), with Student's t for
     // the few batches there are; fewer than two batches say nothing of the noise.
@@ -160,10 +277,19 @@ double SteadyStateIsolator::ci95() const {
     // The heads' resolution: a bias δ of Hin − Hout moves z by δ/ā, ā the data's RMS a.
     const double a_rms = used_ > 0 ? std::sqrt(s.aa / static_cast<double>(used_)) : 0.0;
     const double heads = a_rms > 0.0 ? head_bias_ / a_rms : 0.0;
-    const double t = student_t975(batches_ - 1);
+    double t = student_t975(batches_ - 1);
+    double random = t * t * noise * noise;
+    if (fit_slope_ && slope_fit.dof > 0) {
+        // The joint fit's variance holds the noise and the slope's.
+        t = student_t975(slope_fit.dof);
+        random = t * t * slope_fit.z_var;
+    } else if (fit_slope_) {
+        const double dz_dbeta = fit_.aa > 0.0 ? fit_.ag / fit_.aa : 0.0;
+        random += 1.96 * 1.96 * dz_dbeta * dz_dbeta * beta_var_;
+    }
     const double tl = t975_of(level_dof_), to = t975_of(offset_dof_);
-    const double half = std::sqrt(t * t * noise * noise + tl * tl * law * law +
-                                  to * to * offset * offset + 1.96 * 1.96 * heads * heads);
+    const double half = std::sqrt(random + tl * tl * law * law + to * to * offset * offset +
+                                  1.96 * 1.96 * heads * heads);
     return std::min(half, whole_pipe);
 }
 

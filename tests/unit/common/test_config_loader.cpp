@@ -129,16 +129,19 @@ TEST(ConfigLoader, BadEnumListsTheChoices) {
                 HasSubstr("'magic' is not one of: exact, linearised, sign_free, steady_state"));
 }
 
-TEST(ConfigLoader, LevelTrendIsAChoiceWithWidenByDefault) {
-    EXPECT_EQ(parse_config(with_line("    level_trend: widen", ""), "test.yaml")
+TEST(ConfigLoader, LevelTrendIsAChoiceWithFitByDefault) {
+    EXPECT_EQ(parse_config(with_line("    level_trend: fit[^\n]*", ""), "test.yaml")
                   .engine.learning_level_trend,
-              leakd::core::LevelTrend::widen);
-    EXPECT_EQ(parse_config(with_line("level_trend: widen", "level_trend: extrapolate"), "test.yaml")
+              leakd::core::LevelTrend::fit);
+    EXPECT_EQ(parse_config(with_line("level_trend: fit", "level_trend: extrapolate"), "test.yaml")
                   .engine.learning_level_trend,
               leakd::core::LevelTrend::extrapolate);
-    const auto e = error_of(with_line("level_trend: widen", "level_trend: sideways"));
+    EXPECT_EQ(parse_config(with_line("level_trend: fit", "level_trend: widen"), "test.yaml")
+                  .engine.learning_level_trend,
+              leakd::core::LevelTrend::widen);
+    const auto e = error_of(with_line("level_trend: fit", "level_trend: sideways"));
     EXPECT_EQ(e.key(), "detector.learning.level_trend");
-    EXPECT_THAT(e.what(), HasSubstr("'sideways' is not one of: off, widen, extrapolate"));
+    EXPECT_THAT(e.what(), HasSubstr("'sideways' is not one of: off, widen, extrapolate, fit"));
 }
 
 TEST(ConfigLoader, PositionsMustIncrease) {

@@ -110,10 +110,12 @@ core::SteadyIsolatorParams isolator_params() {
 struct Isolation {
     core::SteadinessDetector det{{.sample_period_s = 0.118}};
     core::SteadyStateIsolator iso{isolator_params()};
+    double t_s = 0.0;
     void add(double q_in, double q_out, double h_in, double h_out) {
         const std::uint64_t b = det.block();
         const bool decided = det.add({q_in, q_out, h_in, h_out});
-        iso.add(q_in, q_out, h_in, h_out, b);
+        iso.add(q_in, q_out, h_in, h_out, b, t_s);
+        t_s += 0.118;
         if (decided) iso.decide(det.decided_block(), det.decided_steady());
     }
     /// The detector learns the noise of the signals before the alarm.
@@ -256,6 +258,97 @@ TEST(SteadyStateIsolator, TheLevelsPartIsStudentsTForTheDegreesOfFreedomBehindIt
     for (int k = 0; k < 20000; ++k)
         i.add(p.q_in + noise(rng), p.q_out + noise(rng), p.h_in, p.h_out);
     EXPECT_LE(i.iso.ci95(), 1.96 * law_part * 1.1);
+}
+
+/// A leak at 40 m whose pipe's friction level drifts by `beta` per second after the alarm
+/// (the water warming), with head noise of 1 mm; the isolator's slope prior as given (none
+/// when prior_var < 0). Returns the isolator after 20 000 samples (2 360 s).
+core::SteadyStateIsolator drifting_isolation(double beta, double prior_beta, double prior_var,
+                                             unsigned seed = 7) {
+    FrictionLaw law = FrictionLaw::constant_f(0.021);
+    Isolation i;
+    const Profile p = leaking(law, 40.0, 0.0049, 1e-4, 4.8);
+    const double drop = p.h_in - p.h_out;
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> q_noise(0.0, 2e-6), h_noise(0.0, 1e-3);
+    for (int k = 0; k < 840; ++k)
+        i.det.add({p.q_in + q_noise(rng), p.q_out + q_noise(rng), p.h_in + h_noise(rng),
+                   p.h_out + h_noise(rng)});
+    i.iso.start(law, 0.0, 0.0, 0.0);
+    if (prior_var >= 0.0) i.iso.set_slope_prior(0.0, prior_beta, prior_var);
+    for (int k = 0; k < 20000; ++k) {
+        const double level = 1.0 + beta * i.t_s;
+        i.add(p.q_in + q_noise(rng), p.q_out + q_noise(rng), p.h_in + h_noise(rng),
+              p.h_in - level * drop + h_noise(rng));
+    }
+    return i.iso;
+}
+
+TEST(SteadyStateIsolator, AFittedSlopeFollowsTheLevelsDriftAfterTheAlarm) {
+    // The level rises by 1e-6/s (0.36 %/h, the friction of water warming by about 1.3 °C/h).
+    // Held at its value at the alarm, the level is off by β·τ̄ = 1e-6 · 1 180 s on average over
+    // the data, and z by that times ΔH/a ≈ 2 000 m (the law's part of
+    // ConfidenceIntervalShrinksWithData: 0.2 m per 1e-4): about 2.4 m. Fitted jointly with z
+    // (docs/algorithm.md "The level's slope after the alarm"), the slope is the data's.
+    const double beta = 1e-6;
+    const core::SteadyStateIsolator held = drifting_isolation(beta, 0.0, -1.0);
+    EXPECT_NEAR(held.position() - 40.0, 2.4, 0.3);
+    EXPECT_EQ(held.slope(), 0.0);
+    // A weak prior (mean 0, standard deviation 10β): the data decide.
+    const core::SteadyStateIsolator fitted = drifting_isolation(beta, 0.0, 1e-10);
+    EXPECT_NEAR(fitted.position(), 40.0, 0.1);
+    EXPECT_NEAR(fitted.slope(), beta, 0.05 * beta);
+    EXPECT_LT(std::abs(fitted.position() - 40.0), fitted.ci95());
+    // An exact prior (variance 0) is the slope in use, and the position is exact but for noise.
+    const core::SteadyStateIsolator known = drifting_isolation(beta, beta, 0.0);
+    EXPECT_EQ(known.slope(), beta);
+    EXPECT_NEAR(known.position(), 40.0, 0.05);
+    // A prior far from the truth and sure of itself holds its slope: the prior weighs by
+    // σ²/V0 against the data.
+    const core::SteadyStateIsolator wrong = drifting_isolation(beta, 0.0, 1e-20);
+    EXPECT_NEAR(wrong.slope(), 0.0, 0.05 * beta);
+    EXPECT_NEAR(wrong.position() - 40.0, 2.4, 0.3);
+    // On a stable pipe the fitted slope is noise: within 4 of its standard deviations
+    // (σ_z of 1 mm on 85 samples over a ≈ 1.5e-3 m, over 236 batches and 2 360 s: ~1e-7/s).
+    const core::SteadyStateIsolator stable = drifting_isolation(0.0, 0.0, 1e-10);
+    EXPECT_NEAR(stable.position(), 40.0, 0.1);
+    EXPECT_LT(std::abs(stable.slope()), 0.1 * beta);
+}
+
+TEST(SteadyStateIsolator, SlowNoiseWidensTheFittedInterval) {
+    // Heads with a slow wander (AR(1), time constant 60 s, 3 mm: twice the leak's head
+    // signal) besides white noise, and a weak slope prior: the batch residuals are correlated,
+    // the fitted slope follows part of the wander, and the batches' variance alone covered the
+    // truth in 16 of these 40 seeds. With the residuals' correlation (A4) it covers 32; with
+    // the true ρ of the batches (0.85) 36 or more: ρ estimated from 47 detrended residuals is
+    // low (docs/algorithm.md says so).
+    FrictionLaw law = FrictionLaw::constant_f(0.021);
+    const Profile p = leaking(law, 40.0, 0.0049, 1e-4, 4.8);
+    const double phi = std::exp(-0.118 / 60.0);
+    int covered = 0;
+    for (unsigned seed = 1; seed <= 40; ++seed) {
+        Isolation i;
+        std::mt19937_64 rng(seed);
+        std::normal_distribution<double> q_noise(0.0, 2e-6), h_noise(0.0, 1e-3), w(0.0, 1.0);
+        double slow = 0.0;
+        auto add = [&](bool warm) {
+            slow = phi * slow + std::sqrt(1.0 - phi * phi) * 3e-3 * w(rng);
+            const std::array<double, 4> m{p.q_in + q_noise(rng), p.q_out + q_noise(rng),
+                                          p.h_in + h_noise(rng), p.h_out + slow + h_noise(rng)};
+            if (warm)
+                i.det.add(m);
+            else
+                i.add(m[0], m[1], m[2], m[3]);
+        };
+        for (int k = 0; k < 2000; ++k)
+            add(true);
+        i.iso.start(law, 0.0, 0.0, 0.0);
+        i.iso.set_slope_prior(0.0, 0.0, 1e-10);
+        for (int k = 0; k < 6000; ++k)
+            add(false);
+        if (std::abs(i.iso.position() - 40.0) <= i.iso.ci95()) ++covered;
+    }
+    EXPECT_GE(covered, 30);
 }
 
 TEST(LeakFreeLearner, TheOffsetsDriftingFilterIsFedAndCountsItsDegreesOfFreedom) {

@@ -18,7 +18,7 @@ enum class InitialFriction { datasheet, swamee_jain };
 /// What a slope of the learnt friction level does after the alarm (docs/algorithm.md, "The
 /// level's drift"): nothing (no trend models), widen the interval only, or also move the level
 /// along it.
-enum class LevelTrend { off, widen, extrapolate };
+enum class LevelTrend { off, widen, extrapolate, fit };
 
 struct EngineConfig {
     PipeParameters pipe;
@@ -69,7 +69,7 @@ struct EngineConfig {
         60.0;                              ///< the recent operating point, for the law's shape
     double learning_correlation_s = 60.0;  ///< correlation time of f̂, for f̄'s uncertainty
     bool learn_flow_offset = true;         ///< remove the meters' differential offset
-    LevelTrend learning_level_trend = LevelTrend::widen;  ///< a slope of the law's level
+    LevelTrend learning_level_trend = LevelTrend::fit;  ///< a slope of the law's level
     /// a = min(floor, mean(Φ) − k·std(Φ)) once the learner has threshold_min_s of Φ: guideline
     /// 1 on line, never more sensitive than the floor. Before, a default that follows the
     /// operating point. Floor and default are Φ's level for a leak of the given fraction of the

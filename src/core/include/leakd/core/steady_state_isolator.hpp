@@ -12,6 +12,9 @@
 // carries the noise of the mean only. So operating-point changes after the alarm are more
 // segments. Its uncertainty combines the noise (batch means, Student's t), the friction law's
 // level and the meters' learnt offset.
+// With a slope prior (learning.level_trend: fit, the default), the level's drift after the
+// alarm is fitted with z from the batch means instead (docs/algorithm.md, "The level's slope
+// after the alarm", (A1)–(A4)): the water warms, the level moves, and z would follow it.
 // Allocation-free.
 
 #include <array>
@@ -58,11 +61,21 @@ class SteadyStateIsolator {
     void set_head_bias(double std_m) { head_bias_ = std_m; }
     /// The law's level moved by this factor since the alarm (its learnt slope).
     void set_level_factor(double factor) { level_factor_ = factor > 0.0 ? factor : 1.0; }
+    /// Fit the level's slope jointly with the position (docs/algorithm.md, "The level's slope
+    /// after the alarm"): the level is that of the law at `t0_s` (its data's time) and moves by
+    /// the relative slope β per second, known before the leak as N(beta, beta_var). Every steady
+    /// batch after the leak then adds one equation y = z·a + β·τ·h (τ = t − t0_s).
+    void set_slope_prior(double t0_s, double beta, double beta_var) {
+        fit_slope_ = std::isfinite(beta) && std::isfinite(beta_var) && beta_var >= 0.0;
+        t0_ = t0_s;
+        beta0_ = fit_slope_ ? beta : 0.0;
+        beta_var_ = fit_slope_ ? beta_var : 0.0;
+    }
     /// The water's viscosity moved (temperature inputs): D/(A·ν) for the law.
     void set_reynolds_per_flow(double rpf) { law_.reynolds_per_flow = rpf; }
 
-    /// One filtered sample of SteadinessDetector block `block`.
-    void add(double q_in, double q_out, double h_in, double h_out, std::uint64_t block);
+    /// One filtered sample of SteadinessDetector block `block`, taken at t_s.
+    void add(double q_in, double q_out, double h_in, double h_out, std::uint64_t block, double t_s);
     /// The detector's decision on `block`: its sums join the current segment when steady and
     /// close it when not.
     void decide(std::uint64_t block, bool steady);
@@ -82,12 +95,25 @@ class SteadyStateIsolator {
     /// Samples in the current steady segment.
     [[nodiscard]] std::size_t segment_samples() const { return seg_.n; }
     [[nodiscard]] std::size_t batches() const { return batches_; }
+    /// The level's relative slope in use (1/s): fitted with the prior when set, else 0.
+    [[nodiscard]] double slope() const { return fit().beta; }
 
   private:
     struct Block {
         std::uint64_t id = std::numeric_limits<std::uint64_t>::max();
-        double a = 0.0, h = 0.0, f = 0.0, leak = 0.0;
+        double a = 0.0, h = 0.0, f = 0.0, leak = 0.0, g = 0.0;
         std::size_t n = 0;
+    };
+    /// Σ n_b·x̄_b·ȳ_b over the batches of the slope's fit (x, y ∈ a, g = τ·h, y = h − Z·f).
+    struct FitSums {
+        double aa = 0.0, ag = 0.0, gg = 0.0, ay = 0.0, gy = 0.0, yy = 0.0;
+        std::size_t batches = 0;
+    };
+    struct Fit {
+        double z = std::numeric_limits<double>::quiet_NaN();
+        double beta = 0.0;
+        double z_var = std::numeric_limits<double>::infinity();  ///< noise and slope (m²)
+        std::size_t dof = 0;
     };
     struct Sums {
         double aa = 0.0, ah = 0.0, af = 0.0;
@@ -101,6 +127,18 @@ class SteadyStateIsolator {
     double head_bias_ = 0.0;
     double offset_std_ = 0.0;
     double level_dof_ = std::numeric_limits<double>::infinity();
+    bool fit_slope_ = false;
+    double t0_ = 0.0, beta0_ = 0.0, beta_var_ = 0.0;
+    FitSums fit_;
+    /// The batch means behind fit_ (the first rows_.size() of them), for the residuals'
+    /// correlation from batch to batch.
+    struct Row {
+        double a = 0.0, g = 0.0, y = 0.0, n = 0.0;
+    };
+    std::array<Row, 256> rows_{};
+    std::size_t n_rows_ = 0;
+    double inflation_ = 1.0;  ///< the fit's variance over that of independent batches (A4)
+    void update_inflation();
     double offset_dof_ = std::numeric_limits<double>::infinity();
     bool active_ = false;
     std::size_t batch_samples_;
@@ -110,7 +148,7 @@ class SteadyStateIsolator {
     std::size_t used_ = 0;
     double leak_total_ = 0.0;  ///< Σ(Qin − Qout) over every steady sample
     // The current batch and the statistics of the batch positions (Welford).
-    double b_a_ = 0.0, b_h_ = 0.0, b_f_ = 0.0;
+    double b_a_ = 0.0, b_h_ = 0.0, b_f_ = 0.0, b_g_ = 0.0;
     std::size_t b_n_ = 0;
     std::size_t batches_ = 0;
     double batch_mean_ = 0.0, batch_m2_ = 0.0;
@@ -119,6 +157,9 @@ class SteadyStateIsolator {
     void close_segment();
     /// The totals with the current segment included.
     [[nodiscard]] Sums sums() const;
+    /// The joint least-squares position and slope, with the slope's prior.
+    [[nodiscard]] Fit fit() const;
+    static void add_fit_batch(FitSums& s, double a, double g, double y, std::size_t n);
 };
 
 }  // namespace leakd::core
