@@ -70,6 +70,10 @@ class Leakd {
     [[nodiscard]] Result ctl(const std::string& args) const;
     /// `leakctl status --json`, parsed (a null json when it fails).
     [[nodiscard]] json status() const;
+    /// Waits (at most `timeout_s` of wall time) until the plant time (`status` t_s) reaches
+    /// `t_s`. On the simulated clock the plant's pace against the wall's depends on the build
+    /// and the machine's load: a test that must act at a plant time waits for it.
+    bool wait_plant_time(double t_s, double timeout_s = 120.0) const;
     [[nodiscard]] pid_t pid() const { return pid_; }
 
     std::string socket, log, record_dir;

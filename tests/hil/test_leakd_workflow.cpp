@@ -44,6 +44,12 @@ TEST(LeakdWorkflow, ValveOpenAlarmIsolationAckCloseRearm) {
 
     Result r = d.ctl("watch --until MONITORING --max-time 60");
     ASSERT_EQ(r.code, 0) << r.out;
+    // The learnt alarm threshold engages about three minutes of plant time after MONITORING
+    // (docs/algorithm.md, "The alarm threshold"); a test valve opened before it is under the
+    // conservative default and, once past the learner's delay line, learnt as leak-free. So
+    // the valve opens at 300 s of plant time, as an operator would after the start-up (under
+    // ASan on a loaded machine 0.5 s of wall time after MONITORING was 145 s: no alarm).
+    ASSERT_TRUE(d.wait_plant_time(300.0)) << d.status().dump();
     // A watcher first (the simulated clock is fast: it must listen before the valve opens).
     Result watched;
     std::thread watcher([&] { watched = d.ctl("watch --json --until ISOLATED --max-time 120"); });

@@ -110,7 +110,9 @@ TEST(ModbusClients, ReadDuringAValveTestAckThroughACoilAndAWriteRefused) {
     ASSERT_EQ(v2.count(2), 1u);
     EXPECT_NE(v[2], v2.at(2)) << "the heartbeat moves";
 
-    // A watcher on the socket, then the valve test opened through its coil (V-1: coil 8).
+    // A watcher on the socket, then the valve test opened through its coil (V-1: coil 8),
+    // once the learnt threshold is in force (as in test_leakd_workflow.cpp).
+    ASSERT_TRUE(d.wait_plant_time(300.0)) << d.status().dump();
     Result watched;
     std::thread watcher([&] { watched = d.ctl("watch --json --until ISOLATED --max-time 120"); });
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
