@@ -156,18 +156,25 @@ json Leakd::status() const {
     return j.is_discarded() ? json(nullptr) : j;
 }
 
-bool Leakd::wait_plant_time(double t_s, double timeout_s) const {
-    const auto deadline = std::chrono::steady_clock::now() +
-                          std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                              std::chrono::duration<double>(timeout_s));
-    while (std::chrono::steady_clock::now() < deadline) {
-        const json st = status();
-        if (st.is_object() && st.contains("t_s") && st["t_s"].is_number() &&
-            st["t_s"].get<double>() >= t_s)
-            return true;
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+bool wait_for(const std::function<bool()>& cond, double timeout_s) {
+    const auto end = std::chrono::steady_clock::now() +
+                     std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                         std::chrono::duration<double>(timeout_s));
+    while (std::chrono::steady_clock::now() < end) {
+        if (cond()) return true;
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    return false;
+    return cond();
+}
+
+bool Leakd::wait_plant_time(double t_s, double timeout_s) const {
+    return wait_for(
+        [&] {
+            const json st = status();
+            return st.is_object() && st.contains("t_s") && st["t_s"].is_number() &&
+                   st["t_s"].get<double>() >= t_s;
+        },
+        timeout_s);
 }
 
 Client::Client(const std::string& socket_path) {

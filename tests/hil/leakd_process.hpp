@@ -109,6 +109,10 @@ class Client {
     int next_id_ = 1;
 };
 
+/// Polls `cond` every 20 ms until it holds (true) or `timeout_s` of wall time has passed (its
+/// last value).
+bool wait_for(const std::function<bool()>& cond, double timeout_s);
+
 /// The recording files of a directory (leakd-*.csv), sorted by name.
 std::vector<std::string> recordings(const std::string& dir);
 

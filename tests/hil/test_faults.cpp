@@ -41,6 +41,7 @@ using leakd::hil::recordings;
 using leakd::hil::Result;
 using leakd::hil::sh;
 using leakd::hil::TempDir;
+using leakd::hil::wait_for;
 using testing::HasSubstr;
 const std::string& src = leakd::hil::source_dir;
 
@@ -162,15 +163,6 @@ void figures(const char* format, A... a) {
     std::printf(format, a...);
     std::printf("\n");
     std::fflush(stdout);
-}
-
-bool wait_for(const std::function<bool()>& cond, double timeout_s) {
-    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    while (std::chrono::steady_clock::now() < end) {
-        if (cond()) return true;
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    return cond();
 }
 
 /// The first status reply of a leakd just started (null json if none within 20 s).

@@ -38,6 +38,7 @@ using leakd::hil::read_text;
 using leakd::hil::sh;
 using leakd::hil::Subscriber;
 using leakd::hil::TempDir;
+using leakd::hil::wait_for;
 using testing::HasSubstr;
 using Messages = std::vector<MqttMessage>;
 const std::string& src = leakd::hil::source_dir;
@@ -79,16 +80,6 @@ LeakdArgs publishing(const TempDir& dir, const std::string& scenario_text, int p
 double unix_now() {
     return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
         .count();
-}
-
-bool wait_for(const std::function<bool()>& cond, double timeout_s) {
-    const auto end = clock_type::now() + std::chrono::duration_cast<clock_type::duration>(
-                                             std::chrono::duration<double>(timeout_s));
-    while (clock_type::now() < end) {
-        if (cond()) return true;
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-    return cond();
 }
 
 bool has(const Messages& m, const std::string& kind, const std::string& pipeline) {

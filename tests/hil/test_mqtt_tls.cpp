@@ -31,6 +31,7 @@ using leakd::hil::sh;
 using leakd::hil::Subscriber;
 using leakd::hil::SubscriberAuth;
 using leakd::hil::TempDir;
+using leakd::hil::wait_for;
 using testing::HasSubstr;
 using clock_type = std::chrono::steady_clock;
 
@@ -39,16 +40,6 @@ const std::string password = "correct horse battery staple";
 
 void write_file(const std::string& path, const std::string& text) {
     std::ofstream(path) << text;
-}
-
-bool wait_for(const std::function<bool()>& cond, double timeout_s) {
-    const auto end = clock_type::now() + std::chrono::duration_cast<clock_type::duration>(
-                                             std::chrono::duration<double>(timeout_s));
-    while (clock_type::now() < end) {
-        if (cond()) return true;
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-    return cond();
 }
 
 /// Runs a command; a failure fails the test with its output.
