@@ -68,6 +68,14 @@ void DriftingLevelFilter::close_batch() {
 
     const double dt = batches_ == 1 ? 0.0 : std::max(0.0, t - t_last_);
     t_last_ = t;
+    {
+        // S_tt of the batch times, forgotten as the likelihoods are (weighted Welford).
+        const double decay = std::exp(-dt / p_.time_constant_s);
+        t_weight_ = t_weight_ * decay + 1.0;
+        const double d_t = t - t_mean_;
+        t_mean_ += d_t / t_weight_;
+        t_m2_ = t_m2_ * decay + d_t * (t - t_mean_);
+    }
     constexpr double inf = std::numeric_limits<double>::infinity();
     const double r = std::max(r_, 1e-30);
     if (batches_ == 1) {
@@ -131,7 +139,8 @@ void DriftingLevelFilter::average() {
     }
     if (batches_ == 1) {
         forecast_ = {.level = c_[0].x,
-                     .c0 = r_ > 0.0 ? r_ : std::numeric_limits<double>::infinity()};
+                     .c0 = r_ > 0.0 ? r_ : std::numeric_limits<double>::infinity(),
+                     .slope_resolution = std::numeric_limits<double>::infinity()};
         best_ = 0;
         trend_weight_ = 0.0;
         return;
@@ -168,6 +177,7 @@ void DriftingLevelFilter::average() {
         f.c2 += w[k] * (c.pss + ds * ds);
         f.c3 += w[k] * (trend ? qs_of(k) / 3.0 : 0.0);
     }
+    f.slope_resolution = t_m2_ > 0.0 ? r_ / t_m2_ : std::numeric_limits<double>::infinity();
     forecast_ = f;
 }
 

@@ -383,11 +383,12 @@ void Engine::raise_alarm(double t_s) {
         const LevelForecast& lf = learnt_.level_forecast;
         // The slope after the alarm is fitted; the learnt one is its prior, with its variance
         // and its square (a slope from minutes of data is not told from none: docs/algorithm.md,
-        // "The level's slope after the alarm").
+        // "The level's slope after the alarm"). The interval also reaches the fit with the
+        // slopes a line through the leak-free batches cannot exclude (A5).
         if (learnt && config_.learning_level_trend == LevelTrend::fit && learnt_.level > 0.0)
-            steady_.set_slope_prior(
-                learnt_.level_time_s, lf.slope / learnt_.level,
-                (lf.c2 + lf.slope * lf.slope) / (learnt_.level * learnt_.level));
+            steady_.set_slope_prior(learnt_.level_time_s, lf.slope / learnt_.level,
+                                    (lf.c2 + lf.slope * lf.slope) / (learnt_.level * learnt_.level),
+                                    lf.slope_resolution / (learnt_.level * learnt_.level));
     }
     state_ = EngineState::leak;
     isolate_from_ = k_ + settle_samples_;

@@ -38,10 +38,10 @@ void SteadyStateIsolator::start(const FrictionLaw& law, double flow_offset_m3s,
     b_n_ = batches_ = 0;
     batch_mean_ = batch_m2_ = 0.0;
     fit_slope_ = false;
-    t0_ = beta0_ = beta_var_ = 0.0;
+    t0_ = beta0_ = beta_var_ = beta_var_wide_ = 0.0;
     fit_ = {};
     n_rows_ = 0;
-    inflation_ = 1.0;
+    inflation_ = inflation_wide_ = 1.0;
 }
 
 SteadyStateIsolator::Sums SteadyStateIsolator::sums() const {
@@ -146,15 +146,19 @@ void SteadyStateIsolator::add_fit_batch(FitSums& s, double a, double g, double y
 }
 
 void SteadyStateIsolator::update_inflation() {
+    inflation_ = inflation_for(beta_var_);
+    inflation_wide_ = wide() ? inflation_for(beta_var_wide_) : inflation_;
+}
+
+double SteadyStateIsolator::inflation_for(double beta_var) const {
     // Slow noise (a real meter's or a pump's wander) leaves the batch residuals correlated, and
     // their variance then understates the noise of the fit, the more so as the fitted slope
     // carries z back to τ = 0 (A4). With an AR(1) correlation ρ of the batch residuals, the
     // estimator's variance is Σ_ij c_i c_j σ_i σ_j ρ^|i−j| (c_i the weight of batch i in z),
     // against Σ_i c_i² σ_i² for independent batches: their ratio scales the fit's variance.
-    inflation_ = 1.0;
     const FitSums& s = fit_;
     const double det0 = s.aa * s.gg - s.ag * s.ag;
-    if (n_rows_ < 6 || !(det0 > 1e-12 * s.aa * s.gg)) return;
+    if (n_rows_ < 6 || !(det0 > 1e-12 * s.aa * s.gg)) return 1.0;
     const double z = (s.gg * s.ay - s.ag * s.gy) / det0;
     const double beta = (s.aa * s.gy - s.ag * s.ay) / det0;
     double e_prev = 0.0, lag = 0.0, sq = 0.0, rss = 0.0;
@@ -167,18 +171,22 @@ void SteadyStateIsolator::update_inflation() {
         rss += e * e;
         e_prev = e;
     }
-    if (!(sq > 0.0)) return;
-    // The lag-1 estimate from n residuals is low by about (1 + 3ρ)/n (Kendall, 1954).
+    if (!(sq > 0.0)) return 1.0;
+    // The lag-1 estimate from n residuals is low: by about (1 + 3ρ)/n about a mean (Kendall,
+    // 1954), and by about (2 + 5.5ρ)/n about the fit's two parameters (A4: Monte Carlo of
+    // detrended AR(1) series, within 0.05 of the true ρ in median for n ≥ 10). With fewer
+    // batches that inversion is too noisy, and Kendall's is the lower bound kept.
     const double n = static_cast<double>(n_rows_);
     const double r1 = lag / sq;
-    const double rho = std::clamp(r1 + (1.0 + 3.0 * r1) / n, 0.0, 0.9);
-    if (rho <= 0.0) return;
+    const double rho = std::clamp(
+        n_rows_ >= 10 ? (r1 + 2.0 / n) / (1.0 - 5.5 / n) : r1 + (1.0 + 3.0 * r1) / n, 0.0, 0.9);
+    if (rho <= 0.0) return 1.0;
     // The weights of the batches in z, for the estimator with the prior's λ.
     const double sigma2 = rss / (n - 2.0);
-    const double lambda = beta_var_ > 0.0 ? sigma2 / beta_var_ : 1e300;
+    const double lambda = beta_var > 0.0 ? sigma2 / beta_var : 1e300;
     const double gl = s.gg + std::min(lambda, 1e300);
     const double det = s.aa * gl - s.ag * s.ag;
-    if (!(det > 0.0)) return;
+    if (!(det > 0.0)) return 1.0;
     // Row of M⁻¹ for z: (gl, −ag)/det; c_i = n_i·(gl·a_i − ag·g_i)/det, σ_i = 1/√n_i.
     double independent = 0.0, correlated = 0.0;
     double carry = 0.0;  // Σ_{j<i} c_j σ_j ρ^{i−j}
@@ -190,10 +198,10 @@ void SteadyStateIsolator::update_inflation() {
         correlated += cs * cs + 2.0 * cs * carry;
         carry += cs;
     }
-    if (independent > 0.0 && correlated > independent) inflation_ = correlated / independent;
+    return independent > 0.0 && correlated > independent ? correlated / independent : 1.0;
 }
 
-SteadyStateIsolator::Fit SteadyStateIsolator::fit() const {
+SteadyStateIsolator::Fit SteadyStateIsolator::fit(double beta_var, double inflation) const {
     Fit r;
     FitSums s = fit_;
     add_fit_batch(s, b_a_, b_g_, b_h_ - p_.length_m * b_f_, b_n_);
@@ -210,9 +218,9 @@ SteadyStateIsolator::Fit SteadyStateIsolator::fit() const {
     if (s.batches >= 4 && det0 > 1e-12 * s.aa * s.gg) {
         const double z_free = (s.gg * s.ay - s.ag * s.gy) / det0;
         const double b_free = (s.aa * s.gy - s.ag * s.ay) / det0;
-        const double sigma2 = inflation_ * rss(z_free, b_free) / static_cast<double>(s.batches - 2);
+        const double sigma2 = inflation * rss(z_free, b_free) / static_cast<double>(s.batches - 2);
         const double lambda =
-            beta_var_ > 0.0 ? sigma2 / beta_var_ : std::numeric_limits<double>::infinity();
+            beta_var > 0.0 ? sigma2 / beta_var : std::numeric_limits<double>::infinity();
         if (std::isfinite(lambda)) {
             const double gl = s.gg + lambda;
             const double det = s.aa * gl - s.ag * s.ag;  // (A2)
@@ -269,14 +277,21 @@ double SteadyStateIsolator::ci95() const {
                          std::sqrt(static_cast<double>(batches_));
     // The law's level s multiplies f everywhere: z(s) = (S_ah/s − Z·S_af)/S_aa, dz/ds = −S_ah/S_aa.
     const double law = std::abs(s.ah / s.aa) * law_std_;
-    // The offset δ: dz/dδ = (z − Z/2)/Q_L, with Q_L the offset-corrected leak flow.
     const double q_leak = used_ > 0 ? leak_total_ / static_cast<double>(used_) : 0.0;
-    const double offset = std::abs(q_leak) > 0.0
-                              ? std::abs(z - 0.5 * p_.length_m) / std::abs(q_leak) * offset_std_
-                              : 0.0;
     // The heads' resolution: a bias δ of Hin − Hout moves z by δ/ā, ā the data's RMS a.
     const double a_rms = used_ > 0 ? std::sqrt(s.aa / static_cast<double>(used_)) : 0.0;
     const double heads = a_rms > 0.0 ? head_bias_ / a_rms : 0.0;
+    const double tl = t975_of(level_dof_), to = t975_of(offset_dof_);
+    // The half-width about a position zf whose random part (noise, and the slope's when
+    // fitted) is `random`.
+    auto half_about = [&](double zf, double random) {
+        // The offset δ: dz/dδ = (z − Z/2)/Q_L, with Q_L the offset-corrected leak flow.
+        const double offset = std::abs(q_leak) > 0.0 ? std::abs(zf - 0.5 * p_.length_m) /
+                                                           std::abs(q_leak) * offset_std_
+                                                     : 0.0;
+        return std::sqrt(random + tl * tl * law * law + to * to * offset * offset +
+                         1.96 * 1.96 * heads * heads);
+    };
     double t = student_t975(batches_ - 1);
     double random = t * t * noise * noise;
     if (fit_slope_ && slope_fit.dof > 0) {
@@ -287,9 +302,16 @@ double SteadyStateIsolator::ci95() const {
         const double dz_dbeta = fit_.aa > 0.0 ? fit_.ag / fit_.aa : 0.0;
         random += 1.96 * 1.96 * dz_dbeta * dz_dbeta * beta_var_;
     }
-    const double tl = t975_of(level_dof_), to = t975_of(offset_dof_);
-    const double half = std::sqrt(random + tl * tl * law * law + to * to * offset * offset +
-                                  1.96 * 1.96 * heads * heads);
+    double half = half_about(z, random);
+    if (wide() && slope_fit.dof > 0) {
+        // (A5) The slopes the leak-free data cannot tell from none: the interval reaches the
+        // position fitted with them and that fit's own interval.
+        const Fit w = fit(beta_var_wide_, inflation_wide_);
+        if (std::isfinite(w.z) && w.dof > 0) {
+            const double tw = student_t975(w.dof);
+            half = std::max(half, std::abs(w.z - z) + half_about(w.z, tw * tw * w.z_var));
+        }
+    }
     return std::min(half, whole_pipe);
 }
 

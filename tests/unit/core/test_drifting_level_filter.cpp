@@ -152,4 +152,26 @@ TEST(DriftingLevelFilter, AShortRunClosesItsBatchOnlyWhenHalfFull) {
     EXPECT_DOUBLE_EQ(f.level(), 2.0);
 }
 
+TEST(DriftingLevelFilter, TheSlopeResolutionIsThatOfALineThroughTheBatches) {
+    // Batches of 1 s (10 samples of 0.1 s) valued 0, 0, d, d, 0, 0, …: every change two
+    // batches apart is ±d, so R = d²/2. The batch times are 1 s apart and, with a memory far
+    // longer than the data, S_tt = Σ(t_b − t̄)² = n(n² − 1)/12 s²: a straight line's slope
+    // fitted to n batches has variance R/S_tt.
+    DriftingLevelFilter f({.batch_s = 1.0, .time_constant_s = 1e12}, 0.1);
+    const double d = 1e-3;
+    const int n = 12;
+    for (int b = 0; b < n; ++b)
+        for (int k = 0; k < 10; ++k)
+            f.add(0.1 * (10 * b + k), (b / 2) % 2 == 0 ? 0.0 : d);
+    ASSERT_EQ(f.batches(), static_cast<std::size_t>(n));
+    EXPECT_NEAR(f.noise(), 0.5 * d * d, 1e-12);
+    const double stt = n * (n * n - 1) / 12.0;
+    EXPECT_NEAR(f.forecast().slope_resolution, 0.5 * d * d / stt, 1e-6 * 0.5 * d * d / stt);
+    // One batch says nothing of a slope.
+    DriftingLevelFilter one({.batch_s = 1.0, .time_constant_s = 1e12}, 0.1);
+    for (int k = 0; k < 10; ++k)
+        one.add(0.1 * k, 1.0);
+    EXPECT_TRUE(std::isinf(one.forecast().slope_resolution));
+}
+
 }  // namespace

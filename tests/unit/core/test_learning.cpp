@@ -264,7 +264,7 @@ TEST(SteadyStateIsolator, TheLevelsPartIsStudentsTForTheDegreesOfFreedomBehindIt
 /// (the water warming), with head noise of 1 mm; the isolator's slope prior as given (none
 /// when prior_var < 0). Returns the isolator after 20 000 samples (2 360 s).
 core::SteadyStateIsolator drifting_isolation(double beta, double prior_beta, double prior_var,
-                                             unsigned seed = 7) {
+                                             unsigned seed = 7, double prior_var_wide = 0.0) {
     FrictionLaw law = FrictionLaw::constant_f(0.021);
     Isolation i;
     const Profile p = leaking(law, 40.0, 0.0049, 1e-4, 4.8);
@@ -275,7 +275,7 @@ core::SteadyStateIsolator drifting_isolation(double beta, double prior_beta, dou
         i.det.add({p.q_in + q_noise(rng), p.q_out + q_noise(rng), p.h_in + h_noise(rng),
                    p.h_out + h_noise(rng)});
     i.iso.start(law, 0.0, 0.0, 0.0);
-    if (prior_var >= 0.0) i.iso.set_slope_prior(0.0, prior_beta, prior_var);
+    if (prior_var >= 0.0) i.iso.set_slope_prior(0.0, prior_beta, prior_var, prior_var_wide);
     for (int k = 0; k < 20000; ++k) {
         const double level = 1.0 + beta * i.t_s;
         i.add(p.q_in + q_noise(rng), p.q_out + q_noise(rng), p.h_in + h_noise(rng),
@@ -315,13 +315,35 @@ TEST(SteadyStateIsolator, AFittedSlopeFollowsTheLevelsDriftAfterTheAlarm) {
     EXPECT_LT(std::abs(stable.slope()), 0.1 * beta);
 }
 
+TEST(SteadyStateIsolator, TheIntervalReachesTheSlopesTheLeakFreeDataCannotExclude) {
+    // (A5) The learnt slope's models are sure there is none (variance 1e-20), and the level
+    // rises by 1e-6/s: held by that prior, z is 2.4 m off (as above) and its interval, of the
+    // noise alone, misses the truth. The leak-free data could not exclude slopes of 1e-5/s
+    // (variance 1e-10): the interval then reaches the position fitted with those, 40 m, and
+    // that fit's own interval, while the position itself stays the sure prior's.
+    const double beta = 1e-6;
+    const core::SteadyStateIsolator sure = drifting_isolation(beta, 0.0, 1e-20);
+    ASSERT_NEAR(sure.position() - 40.0, 2.4, 0.3);
+    EXPECT_LT(sure.ci95(), sure.position() - 40.0);
+    const core::SteadyStateIsolator wide = drifting_isolation(beta, 0.0, 1e-20, 7, 1e-10);
+    const core::SteadyStateIsolator fitted = drifting_isolation(beta, 0.0, 1e-10);
+    EXPECT_EQ(wide.position(), sure.position());
+    EXPECT_EQ(wide.slope(), sure.slope());
+    EXPECT_GE(wide.ci95(), std::abs(wide.position() - fitted.position()) + fitted.ci95() - 1e-9);
+    EXPECT_LT(std::abs(wide.position() - 40.0), wide.ci95());
+    // A wide variance no larger than the prior's changes nothing.
+    const core::SteadyStateIsolator same = drifting_isolation(beta, 0.0, 1e-10, 7, 1e-11);
+    EXPECT_EQ(same.ci95(), fitted.ci95());
+}
+
 TEST(SteadyStateIsolator, SlowNoiseWidensTheFittedInterval) {
     // Heads with a slow wander (AR(1), time constant 60 s, 3 mm: twice the leak's head
     // signal) besides white noise, and a weak slope prior: the batch residuals are correlated,
     // the fitted slope follows part of the wander, and the batches' variance alone covered the
-    // truth in 16 of these 40 seeds. With the residuals' correlation (A4) it covers 32; with
-    // the true ρ of the batches (0.85) 36 or more: ρ estimated from 47 detrended residuals is
-    // low (docs/algorithm.md says so).
+    // truth in 16 of these 40 seeds. With the residuals' correlation (A4) it covers 34 (32 with
+    // ρ's small-sample bias corrected as about a mean, not about the fit's two parameters);
+    // with the true ρ of the batches (0.85) 36 or more: ρ estimated from 47 detrended
+    // residuals is still low (docs/algorithm.md says so).
     FrictionLaw law = FrictionLaw::constant_f(0.021);
     const Profile p = leaking(law, 40.0, 0.0049, 1e-4, 4.8);
     const double phi = std::exp(-0.118 / 60.0);
@@ -348,7 +370,7 @@ TEST(SteadyStateIsolator, SlowNoiseWidensTheFittedInterval) {
             add(false);
         if (std::abs(i.iso.position() - 40.0) <= i.iso.ci95()) ++covered;
     }
-    EXPECT_GE(covered, 30);
+    EXPECT_GE(covered, 34);
 }
 
 TEST(LeakFreeLearner, TheOffsetsDriftingFilterIsFedAndCountsItsDegreesOfFreedom) {

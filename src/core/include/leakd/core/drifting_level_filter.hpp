@@ -33,6 +33,10 @@ struct LevelFilterParams {
 struct LevelForecast {
     double level = 0.0, slope = 0.0;
     double c0 = 0.0, c1 = 0.0, c2 = 0.0, c3 = 0.0;
+    /// The variance of a straight line's slope fitted to the batches behind the level, R/S_tt
+    /// (over the same forgotten window): the slopes these data cannot tell from none, whatever
+    /// weight the models give the trend.
+    double slope_resolution = 0.0;
     [[nodiscard]] double mean(double dt) const { return level + slope * dt; }
     [[nodiscard]] double variance(double dt) const { return c0 + dt * (c1 + dt * (c2 + dt * c3)); }
     /// The mean square error of `level` held unchanged: the variance and the slope's bias.
@@ -98,6 +102,8 @@ class DriftingLevelFilter {
     std::array<Candidate, models> c_{};
     std::size_t best_ = 0;
     double y_first_ = 0.0;  ///< the first batch (a trend model's slope needs two)
+    /// The batch times' forgotten weight, mean and sum of squared deviations (S_tt).
+    double t_weight_ = 0.0, t_mean_ = 0.0, t_m2_ = 0.0;
     LevelForecast forecast_{std::numeric_limits<double>::quiet_NaN()};
     double trend_weight_ = 0.0;
 

@@ -65,11 +65,14 @@ class SteadyStateIsolator {
     /// after the alarm"): the level is that of the law at `t0_s` (its data's time) and moves by
     /// the relative slope β per second, known before the leak as N(beta, beta_var). Every steady
     /// batch after the leak then adds one equation y = z·a + β·τ·h (τ = t − t0_s).
-    void set_slope_prior(double t0_s, double beta, double beta_var) {
+    /// `beta_var_wide` (≥ beta_var) is the variance of the slopes the leak-free data cannot
+    /// tell from none: the interval also covers the position fitted with it (A5).
+    void set_slope_prior(double t0_s, double beta, double beta_var, double beta_var_wide = 0.0) {
         fit_slope_ = std::isfinite(beta) && std::isfinite(beta_var) && beta_var >= 0.0;
         t0_ = t0_s;
         beta0_ = fit_slope_ ? beta : 0.0;
         beta_var_ = fit_slope_ ? beta_var : 0.0;
+        beta_var_wide_ = fit_slope_ && !std::isnan(beta_var_wide) ? beta_var_wide : 0.0;
     }
     /// The water's viscosity moved (temperature inputs): D/(A·ν) for the law.
     void set_reynolds_per_flow(double rpf) { law_.reynolds_per_flow = rpf; }
@@ -128,7 +131,7 @@ class SteadyStateIsolator {
     double offset_std_ = 0.0;
     double level_dof_ = std::numeric_limits<double>::infinity();
     bool fit_slope_ = false;
-    double t0_ = 0.0, beta0_ = 0.0, beta_var_ = 0.0;
+    double t0_ = 0.0, beta0_ = 0.0, beta_var_ = 0.0, beta_var_wide_ = 0.0;
     FitSums fit_;
     /// The batch means behind fit_ (the first rows_.size() of them), for the residuals'
     /// correlation from batch to batch.
@@ -137,8 +140,11 @@ class SteadyStateIsolator {
     };
     std::array<Row, 256> rows_{};
     std::size_t n_rows_ = 0;
-    double inflation_ = 1.0;  ///< the fit's variance over that of independent batches (A4)
+    double inflation_ = 1.0;       ///< the fit's variance over that of independent batches (A4)
+    double inflation_wide_ = 1.0;  ///< the same for the wide prior's fit (A5)
     void update_inflation();
+    [[nodiscard]] double inflation_for(double beta_var) const;
+    [[nodiscard]] bool wide() const { return fit_slope_ && beta_var_wide_ > beta_var_; }
     double offset_dof_ = std::numeric_limits<double>::infinity();
     bool active_ = false;
     std::size_t batch_samples_;
@@ -158,7 +164,8 @@ class SteadyStateIsolator {
     /// The totals with the current segment included.
     [[nodiscard]] Sums sums() const;
     /// The joint least-squares position and slope, with the slope's prior.
-    [[nodiscard]] Fit fit() const;
+    [[nodiscard]] Fit fit() const { return fit(beta_var_, inflation_); }
+    [[nodiscard]] Fit fit(double beta_var, double inflation) const;
     static void add_fit_batch(FitSums& s, double a, double g, double y, std::size_t n);
 };
 
