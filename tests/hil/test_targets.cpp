@@ -128,10 +128,10 @@ INSTANTIATE_TEST_SUITE_P(
                     Instruments{"config/scenarios/instruments/damped-meters.yaml", false, true},
                     Instruments{"config/scenarios/instruments/warming.yaml", true, true},
                     // Without the temperatures the level's slope after the alarm is fitted
-                    // (docs/algorithm.md, "The level's slope after the alarm"): 0.67 m and
-                    // 1.44 m worst for these three seeds.
+                    // (docs/algorithm.md, "The level's slope after the alarm"): 0.64 m and
+                    // 1.37 m worst for these three seeds.
                     Instruments{"config/scenarios/instruments/warming.yaml", false, true},
-                    // Not within the position targets (1.5 m for 2 % leaks: docs/accuracy.md
+                    // Not within the position targets (1.2 m for 2 % leaks: docs/accuracy.md
                     // §5), but its interval must say so.
                     Instruments{"config/scenarios/instruments/combined.yaml", false, true, false}));
 

@@ -97,30 +97,34 @@ void DriftingLevelFilter::close_batch() {
             if (trend && dt > 0.0) {
                 c = {.x = y,
                      .s = (y - y_first_) / dt,
-                     .pxx = r,
-                     .pxs = r / dt,
-                     .pss = 2.0 * r / (dt * dt)};
+                     .pxx = 1.0,
+                     .pxs = 1.0 / dt,
+                     .pss = 2.0 / (dt * dt)};
             } else {
-                c = {.x = 0.5 * (c.x + y), .pxx = 0.5 * r};
+                c = {.x = 0.5 * (c.x + y), .pxx = 0.5};
             }
             continue;
         }
         // The prediction over dt (a trend's process noise is that of an integrated random
         // walk: q_s·[dt³/3, dt²/2; dt²/2, dt]).
+        // The covariances are in units of R (every model's process noise is a multiple of R),
+        // so that they follow R as it is learnt: built on the first batches' R alone, a
+        // model's slope variance kept that R's luck (docs/algorithm.md, "Learning: the level's
+        // drift").
         double x = c.x, pxx = c.pxx, pxs = c.pxs, pss = c.pss;
         if (trend) {
-            const double qs = qs_of(k);
+            const double qs = qs_of(k) / r;
             x += c.s * dt;
             pxx += dt * (2.0 * pxs + dt * pss) + qs * dt * dt * dt / 3.0;
             pxs += dt * pss + qs * dt * dt / 2.0;
             pss += qs * dt;
         } else {
-            pxx += q_of(k) * dt;
+            pxx += q_of(k) / r * dt;
         }
         // Innovation and its log-likelihood, exponentially forgotten.
-        const double sv = pxx + r;
+        const double sv = pxx + 1.0;
         const double nu = y - x;
-        c.ll += wl * (-0.5 * (std::log(sv) + nu * nu / sv) - c.ll);
+        c.ll += wl * (-0.5 * (std::log(sv * r) + nu * nu / (sv * r)) - c.ll);
         const double kx = pxx / sv, ks = pxs / sv;
         c.x = x + kx * nu;
         c.s = trend ? c.s + ks * nu : 0.0;
@@ -172,9 +176,9 @@ void DriftingLevelFilter::average() {
         const Candidate& c = c_[k];
         const bool trend = k >= memories.size();
         const double dx = c.x - f.level, ds = c.s - f.slope;
-        f.c0 += w[k] * (c.pxx + dx * dx);
-        f.c1 += w[k] * (2.0 * c.pxs + (trend ? 0.0 : q_of(k)) + 2.0 * dx * ds);
-        f.c2 += w[k] * (c.pss + ds * ds);
+        f.c0 += w[k] * (r_ * c.pxx + dx * dx);
+        f.c1 += w[k] * (r_ * 2.0 * c.pxs + (trend ? 0.0 : q_of(k)) + 2.0 * dx * ds);
+        f.c2 += w[k] * (r_ * c.pss + ds * ds);
         f.c3 += w[k] * (trend ? qs_of(k) / 3.0 : 0.0);
     }
     f.slope_resolution = t_m2_ > 0.0 ? r_ / t_m2_ : std::numeric_limits<double>::infinity();

@@ -174,4 +174,26 @@ TEST(DriftingLevelFilter, TheSlopeResolutionIsThatOfALineThroughTheBatches) {
     EXPECT_TRUE(std::isinf(one.forecast().slope_resolution));
 }
 
+TEST(DriftingLevelFilter, TheModelsCovariancesFollowTheNoiseAsItIsLearnt) {
+    // The first two batches agree exactly, so the R they give is 0; the next forty scatter
+    // by ±1e-3 about the level (R = 1e-6 from their changes two batches apart). Every model's
+    // covariance is a multiple of R (its process noise is), so the level's variance is that of
+    // about forty batches of R, not the first two batches' nothing: at least R/42 (the plain
+    // mean's). Covariances built on the R of their time kept the first one's 0, and c0 was
+    // little more than the models' disagreement (3.6e-8 < R/42 = 4.6e-8).
+    DriftingLevelFilter f({.batch_s = 1.0, .time_constant_s = 1e12}, 0.1);
+    auto batch = [&](int b, double y) {
+        for (int k = 0; k < 10; ++k)
+            f.add(0.1 * (10 * b + k), y);
+    };
+    batch(0, 1.0);
+    batch(1, 1.0);
+    for (int b = 2; b < 42; ++b)
+        batch(b, 1.0 + ((b / 2) % 2 == 0 ? 1e-3 : -1e-3));
+    ASSERT_EQ(f.batches(), 42u);
+    EXPECT_NEAR(f.noise(), 2e-6, 0.3e-6);  // changes two batches apart of ±2e-3: R = 2e-6
+    EXPECT_GE(f.forecast().c0, f.noise() / 42.0);
+    EXPECT_GE(f.forecast().c2, 0.0);
+}
+
 }  // namespace
