@@ -6,6 +6,7 @@
 // allow-list gets an exception and is logged with that address. The clients' output is printed
 // (docs/scada.md quotes it).
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -132,28 +133,43 @@ TEST(ModbusClients, ReadDuringAValveTestAckThroughACoilAndAWriteRefused) {
     r = mbpoll(port, "-t 1 -r 0 -c 8");  // the discrete inputs
     std::cout << "$ mbpoll ... -t 1 -r 0 -c 8\n" << r.out;
     EXPECT_EQ(mbpoll_values(r.out)[0], 1) << "discrete input 0: the alarm";
-    const json st = d.status();
-    ASSERT_TRUE(st["isolation"].is_object()) << st.dump();
-    const double socket_position = st["isolation"]["position_m"].get<double>();
+    // The socket's status and the Modbus reads are of cycles apart: the simulated clock runs
+    // tens to hundreds of plant seconds between them (more under the sanitizers), and early in
+    // the isolation the position moves by up to about a metre within its interval meanwhile.
+    // So each Modbus read is checked against the socket's position just before and just after
+    // it: within 0.5 m of the range the two span. Within one read, float and scaled integer
+    // are the same cycle's.
+    auto socket_position = [&](const char* key) {
+        const json st = d.status();
+        EXPECT_TRUE(st["isolation"].is_object()) << st.dump();
+        return st["isolation"].is_object() ? st["isolation"][key].get<double>() : 0.0;
+    };
+    auto expect_between = [](double value, double before, double after, const char* what) {
+        EXPECT_GE(value, std::min(before, after) - 0.5) << what << ": " << before << " → " << after;
+        EXPECT_LE(value, std::max(before, after) + 0.5) << what << ": " << before << " → " << after;
+    };
+    double before = socket_position("position_m");
+    const double real_before = socket_position("position_real_m");
     // The float32 of the position (16) and of the real position (20); 18 is the position's
     // scaled int16 and quality, not a float.
     r = mbpoll(port, "-t 3:float -B -r 16 -c 3");
     std::cout << "$ mbpoll -m tcp -a 1 -0 -1 -p PORT -t 3:float -B -r 16 -c 3 127.0.0.1\n" << r.out;
     v = mbpoll_values(r.out);
     ASSERT_EQ(v.count(16), 1u) << r.out;
-    // The socket's status and the Modbus reads are of cycles apart: the simulated clock runs
-    // thousands of plant seconds between them, and the position's window mean moves by some
-    // centimetres meanwhile. Within one read, float and scaled integer are the same cycle's.
-    EXPECT_NEAR(v[16], socket_position, 0.5) << "Modbus and the socket agree";
+    double after = socket_position("position_m");
+    expect_between(v[16], before, after, "Modbus and the socket agree");
     EXPECT_NEAR(v[16], 20.0, 2.5) << "V-1 is at 20.0 m (equivalent length)";
-    EXPECT_NEAR(v[20], st["isolation"]["position_real_m"].get<double>(), 0.5);
+    expect_between(v[20], real_before, socket_position("position_real_m"), "the real position");
+    before = socket_position("position_m");
     json p = pymodbus(port, "read");
+    after = socket_position("position_m");
     ASSERT_TRUE(p.is_object());
     EXPECT_EQ(p["state"], "ISOLATED");
     EXPECT_TRUE(p["flags"]["alarm"].get<bool>());
     EXPECT_FALSE(p["flags"]["acknowledged"].get<bool>());
     EXPECT_FALSE(p["flags"]["stale"].get<bool>());
-    EXPECT_NEAR(p["position_m"]["float"].get<double>(), socket_position, 0.5);
+    expect_between(p["position_m"]["float"].get<double>(), before, after,
+                   "pymodbus and the socket");
     EXPECT_NEAR(p["position_m"]["scaled"].get<double>() / 100.0,
                 p["position_m"]["float"].get<double>(), 0.005 + 1e-9);
 
