@@ -139,37 +139,36 @@ TEST(ModbusClients, ReadDuringAValveTestAckThroughACoilAndAWriteRefused) {
     // So each Modbus read is checked against the socket's position just before and just after
     // it: within 0.5 m of the range the two span. Within one read, float and scaled integer
     // are the same cycle's.
-    auto socket_position = [&](const char* key) {
+    auto isolation = [&] {
         const json st = d.status();
         EXPECT_TRUE(st["isolation"].is_object()) << st.dump();
-        return st["isolation"].is_object() ? st["isolation"][key].get<double>() : 0.0;
+        return st["isolation"].is_object() ? st["isolation"] : json::object();
     };
-    auto expect_between = [](double value, double before, double after, const char* what) {
-        EXPECT_GE(value, std::min(before, after) - 0.5) << what << ": " << before << " → " << after;
-        EXPECT_LE(value, std::max(before, after) + 0.5) << what << ": " << before << " → " << after;
+    auto expect_between = [](double value, const json& before, const json& after, const char* key) {
+        const double b = before.value(key, 0.0), a = after.value(key, 0.0);
+        EXPECT_GE(value, std::min(b, a) - 0.5) << key << ": " << b << " → " << a;
+        EXPECT_LE(value, std::max(b, a) + 0.5) << key << ": " << b << " → " << a;
     };
-    double before = socket_position("position_m");
-    const double real_before = socket_position("position_real_m");
+    json before = isolation();
     // The float32 of the position (16) and of the real position (20); 18 is the position's
     // scaled int16 and quality, not a float.
     r = mbpoll(port, "-t 3:float -B -r 16 -c 3");
     std::cout << "$ mbpoll -m tcp -a 1 -0 -1 -p PORT -t 3:float -B -r 16 -c 3 127.0.0.1\n" << r.out;
     v = mbpoll_values(r.out);
     ASSERT_EQ(v.count(16), 1u) << r.out;
-    double after = socket_position("position_m");
-    expect_between(v[16], before, after, "Modbus and the socket agree");
+    json after = isolation();
+    expect_between(v[16], before, after, "position_m");
     EXPECT_NEAR(v[16], 20.0, 2.5) << "V-1 is at 20.0 m (equivalent length)";
-    expect_between(v[20], real_before, socket_position("position_real_m"), "the real position");
-    before = socket_position("position_m");
+    expect_between(v[20], before, after, "position_real_m");
+    before = isolation();
     json p = pymodbus(port, "read");
-    after = socket_position("position_m");
+    after = isolation();
     ASSERT_TRUE(p.is_object());
     EXPECT_EQ(p["state"], "ISOLATED");
     EXPECT_TRUE(p["flags"]["alarm"].get<bool>());
     EXPECT_FALSE(p["flags"]["acknowledged"].get<bool>());
     EXPECT_FALSE(p["flags"]["stale"].get<bool>());
-    expect_between(p["position_m"]["float"].get<double>(), before, after,
-                   "pymodbus and the socket");
+    expect_between(p["position_m"]["float"].get<double>(), before, after, "position_m");
     EXPECT_NEAR(p["position_m"]["scaled"].get<double>() / 100.0,
                 p["position_m"]["float"].get<double>(), 0.005 + 1e-9);
 

@@ -106,11 +106,10 @@ void DriftingLevelFilter::close_batch() {
             continue;
         }
         // The prediction over dt (a trend's process noise is that of an integrated random
-        // walk: q_s·[dt³/3, dt²/2; dt²/2, dt]).
-        // The covariances are in units of R (every model's process noise is a multiple of R),
-        // so that they follow R as it is learnt: built on the first batches' R alone, a
-        // model's slope variance kept that R's luck (docs/algorithm.md, "Learning: the level's
-        // drift").
+        // walk: q_s·[dt³/3, dt²/2; dt²/2, dt]). The covariances are in units of R (every
+        // model's process noise is a multiple of R), so that they follow R as it is learnt:
+        // built on the first batches' R alone, a model's slope variance kept that R's luck
+        // (docs/algorithm.md, "Learning: the level's drift").
         double x = c.x, pxx = c.pxx, pxs = c.pxs, pss = c.pss;
         if (trend) {
             const double qs = qs_of(k) / r;
