@@ -173,8 +173,8 @@ double SteadyStateIsolator::inflation_for(double beta_var) const {
     }
     if (!(sq > 0.0)) return 1.0;
     // The lag-1 estimate from n residuals is low: by about (1 + 3ρ)/n about a mean (Kendall,
-    // 1954), and by about (2 + 5.5ρ)/n about the fit's two parameters (A4: Monte Carlo of
-    // detrended AR(1) series, within 0.05 of the true ρ in median for n ≥ 10). With fewer
+    // 1954), and by about (2 + 5.5ρ)/n about the fit's two parameters (A4, scripts/lag1-bias:
+    // detrended AR(1) series, within 0.07 of the true ρ in median for n ≥ 10). With fewer
     // batches that inversion is too noisy, and Kendall's is the lower bound kept.
     const double n = static_cast<double>(n_rows_);
     const double r1 = lag / sq;
