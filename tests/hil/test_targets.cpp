@@ -133,7 +133,10 @@ INSTANTIATE_TEST_SUITE_P(
                     Instruments{"config/scenarios/instruments/warming.yaml", false, true},
                     // Not within the position targets (1.2 m for 2 % leaks: docs/accuracy.md
                     // §5), but its interval must say so.
-                    Instruments{"config/scenarios/instruments/combined.yaml", false, true, false}));
+                    Instruments{"config/scenarios/instruments/combined.yaml", false, true, false},
+                    // All of them with the temperatures measured: the targets hold (0.94 m and
+                    // 1.78 m worst for these three seeds).
+                    Instruments{"config/scenarios/instruments/combined.yaml", true, true}));
 
 class LeakFreeInstruments : public testing::TestWithParam<Instruments> {};
 
@@ -164,6 +167,7 @@ INSTANTIATE_TEST_SUITE_P(
         Instruments{"config/scenarios/instruments/damped-meters-leak-free-6h.yaml", false, false},
         Instruments{"config/scenarios/instruments/warming-leak-free-6h.yaml", false, false},
         Instruments{"config/scenarios/instruments/combined-leak-free-6h.yaml", false, false},
+        Instruments{"config/scenarios/instruments/combined-leak-free-6h.yaml", true, false},
         Instruments{"config/scenarios/instruments/head-noise-x10-leak-free-6h.yaml", false, false},
         Instruments{"config/scenarios/instruments/flow-noise-x5-leak-free-6h.yaml", false, false}));
 

@@ -197,18 +197,34 @@ TEST(SteadyStateIsolator, FlowNoiseDoesNotPullThePositionTowardsTheMiddle) {
     }
 }
 
-TEST(SteadyStateIsolator, ConfidenceIntervalShrinksWithData) {
+/// The interval's tests: a 1e-4 m³/s leak at 40 m under f = 0.021, flows with 2e-6 m³/s of
+/// white noise, the detector warmed on them.
+struct NoisyLeak {
     FrictionLaw law = FrictionLaw::constant_f(0.021);
+    Profile p = leaking(law, 40.0, 0.0049, 1e-4, 4.8);
+    std::mt19937_64 rng{3};
+    std::normal_distribution<double> noise{0.0, 2e-6};
     Isolation i;
-    const Profile p = leaking(law, 40.0, 0.0049, 1e-4, 4.8);
-    std::mt19937_64 rng(3);
-    std::normal_distribution<double> noise(0.0, 2e-6);
-    for (int k = 0; k < 840; ++k)
-        i.det.add({p.q_in + noise(rng), p.q_out + noise(rng), p.h_in, p.h_out});
-    i.iso.start(law, 0.0, 1e-4, 0.0);  // f̄ known to 0.01 %
+    NoisyLeak() {
+        for (int k = 0; k < 840; ++k)
+            i.det.add({p.q_in + noise(rng), p.q_out + noise(rng), p.h_in, p.h_out});
+    }
+    void add() { i.add(p.q_in + noise(rng), p.q_out + noise(rng), p.h_in, p.h_out); }
+    /// The law's part of the interval for a relative level uncertainty `rel`: |dz/ds|·rel with
+    /// dz/ds = −S_ah/S_aa = −ΔH/a at one steady state.
+    [[nodiscard]] double law_part(double rel) const {
+        const double k = 1.0 / (2 * 9.81 * D * A * A);
+        return (p.h_in - p.h_out) / (k * 0.021 * (p.q_in * p.q_in - p.q_out * p.q_out)) * rel;
+    }
+};
+
+TEST(SteadyStateIsolator, ConfidenceIntervalShrinksWithData) {
+    NoisyLeak n;
+    Isolation& i = n.i;
+    i.iso.start(n.law, 0.0, 1e-4, 0.0);  // f̄ known to 0.01 %
     double ci_start = 0, ci_short = 0, ci_long = 0;
     for (int k = 0; k < 20000; ++k) {
-        i.add(p.q_in + noise(rng), p.q_out + noise(rng), p.h_in, p.h_out);
+        n.add();
         if (k == 200) ci_start = i.iso.ci95();
         if (k == 1999) ci_short = i.iso.ci95();
     }
@@ -222,9 +238,7 @@ TEST(SteadyStateIsolator, ConfidenceIntervalShrinksWithData) {
     // The law's part alone is |dz/ds|·σ_s with dz/ds = −S_ah/S_aa = −ΔH/a (one steady state):
     // about 0.2 m for 0.01 % here (docs/algorithm.md "Sensitivities": 0.1 % of friction moves z by
     // ≈ 2 m).
-    const double k = 1.0 / (2 * 9.81 * D * A * A);
-    const double law_part =
-        (p.h_in - p.h_out) / (k * 0.021 * (p.q_in * p.q_in - p.q_out * p.q_out)) * 1e-4;
+    const double law_part = n.law_part(1e-4);
     EXPECT_NEAR(law_part, 0.2, 0.05);
     EXPECT_GE(ci_long, 1.96 * law_part * 0.999);
     EXPECT_LE(ci_long, 1.96 * law_part * 1.1);
@@ -233,20 +247,13 @@ TEST(SteadyStateIsolator, ConfidenceIntervalShrinksWithData) {
 TEST(SteadyStateIsolator, TheLevelsPartIsStudentsTForTheDegreesOfFreedomBehindIt) {
     // The same data as above; the level's variance now rests on 2 degrees of freedom (a few
     // batches of leak-free data), so its 95 % quantile is t(2) = 4.303, not 1.96.
-    FrictionLaw law = FrictionLaw::constant_f(0.021);
-    Isolation i;
-    const Profile p = leaking(law, 40.0, 0.0049, 1e-4, 4.8);
-    std::mt19937_64 rng(3);
-    std::normal_distribution<double> noise(0.0, 2e-6);
-    for (int k = 0; k < 840; ++k)
-        i.det.add({p.q_in + noise(rng), p.q_out + noise(rng), p.h_in, p.h_out});
-    i.iso.start(law, 0.0, 1e-4, 0.0);
+    NoisyLeak n;
+    Isolation& i = n.i;
+    i.iso.start(n.law, 0.0, 1e-4, 0.0);
     i.iso.set_uncertainty_dof(2.0, std::numeric_limits<double>::infinity());
     for (int k = 0; k < 20000; ++k)
-        i.add(p.q_in + noise(rng), p.q_out + noise(rng), p.h_in, p.h_out);
-    const double k_pipe = 1.0 / (2 * 9.81 * D * A * A);
-    const double law_part =
-        (p.h_in - p.h_out) / (k_pipe * 0.021 * (p.q_in * p.q_in - p.q_out * p.q_out)) * 1e-4;
+        n.add();
+    const double law_part = n.law_part(1e-4);
     EXPECT_GE(i.iso.ci95(), 4.303 * law_part * 0.999);
     EXPECT_LE(i.iso.ci95(), 4.303 * law_part * 1.1);
     // Halfway between 2 and 3 degrees of freedom: halfway between t(2) and t(3) = 3.182.
@@ -254,9 +261,9 @@ TEST(SteadyStateIsolator, TheLevelsPartIsStudentsTForTheDegreesOfFreedomBehindIt
     EXPECT_GE(i.iso.ci95(), 0.5 * (4.303 + 3.182) * law_part * 0.999);
     EXPECT_LE(i.iso.ci95(), 0.5 * (4.303 + 3.182) * law_part * 1.1);
     // A restart forgets them.
-    i.iso.start(law, 0.0, 1e-4, 0.0);
+    i.iso.start(n.law, 0.0, 1e-4, 0.0);
     for (int k = 0; k < 20000; ++k)
-        i.add(p.q_in + noise(rng), p.q_out + noise(rng), p.h_in, p.h_out);
+        n.add();
     EXPECT_LE(i.iso.ci95(), 1.96 * law_part * 1.1);
 }
 
