@@ -153,10 +153,13 @@ void read_channel_overrides(YamlMap& sensors, plant::PlantConfig& p) {
         const std::string name(plant::temperature_name(i));
         auto c = sensors.optional_map(name);
         if (!c) continue;
-        if (!p.sensors.temperatures[i])
-            sensors.fail(name, "the plant has no " + name +
-                                   " transmitter: the configuration's daq.inputs." + name +
-                                   " is not configured");
+        if (!p.sensors.temperatures[i]) {
+            std::string why = "the plant has no " + name;
+            why += " transmitter: the configuration's daq.inputs.";
+            why += name;
+            why += " is not configured";
+            sensors.fail(name, why);
+        }
         read_sensor_overrides(*c, *p.sensors.temperatures[i]);
     }
 }
