@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fcntl.h>
+#include <system_error>
 #include <unistd.h>
 
 #include "leakd/config/config_sections.hpp"
@@ -19,7 +20,7 @@ std::string topic_level(YamlMap& m, const std::string& key, bool required) {
         if (required) m.fail(key, "is required when mqtt.enabled is true (a topic level)");
         return {};
     }
-    const std::string v = m.string(key);
+    std::string v = m.string(key);
     if (v.empty()) m.fail(key, "must not be empty");
     if (v.size() > 128) m.fail(key, "'" + v + "' is longer than 128 bytes");
     for (const char c : v) {
@@ -40,7 +41,8 @@ std::string read_password_file(YamlMap& m, const std::string& path) {
     if (path.empty()) m.fail("password_file", "must not be empty");
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0)
-        m.fail("password_file", "cannot read '" + path + "': " + std::strerror(errno) +
+        m.fail("password_file", "cannot read '" + path +
+                                    "': " + std::system_category().message(errno) +
                                     " (leakd runs as the user leakd: root:leakd, mode 0640)");
     std::string text;
     char buf[4096];
@@ -50,7 +52,8 @@ std::string read_password_file(YamlMap& m, const std::string& path) {
         if (n < 0) {
             const int e = errno;
             ::close(fd);
-            m.fail("password_file", "cannot read '" + path + "': " + std::strerror(e));
+            m.fail("password_file",
+                   "cannot read '" + path + "': " + std::system_category().message(e));
         }
         if (n == 0) break;
         text.append(buf, static_cast<std::size_t>(n));

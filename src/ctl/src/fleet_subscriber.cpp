@@ -5,6 +5,7 @@
 #include <cstring>
 #include <mosquitto.h>
 #include <mutex>
+#include <system_error>
 #include <thread>
 
 namespace leakd::ctl {
@@ -93,7 +94,7 @@ FleetTable read_fleet(const BrokerOptions& o) {
     int rc = mosquitto_connect(m, o.host.c_str(), o.port, 30);
     if (rc != MOSQ_ERR_SUCCESS)
         throw BrokerError("the broker " + where + " is not reachable: " +
-                          (rc == MOSQ_ERR_ERRNO ? std::string(std::strerror(errno))
+                          (rc == MOSQ_ERR_ERRNO ? std::system_category().message(errno)
                                                 : std::string(mosquitto_strerror(rc))));
     mosquitto_loop_start(m);
     const auto end = clock_type::now() + std::chrono::duration_cast<clock_type::duration>(

@@ -7,6 +7,7 @@
 #include <set>
 #include <stdexcept>
 #include <sys/file.h>
+#include <system_error>
 #include <unistd.h>
 
 namespace leakd::daemon {
@@ -33,11 +34,20 @@ DaqChannelLock::DaqChannelLock(const std::string& dir, const std::vector<std::st
     for (const auto& claim : unique) {
         const std::string path = dir + "/" + lock_file_name(claim);
         const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+        // "cannot lock the DAQ channel <claim>: <path>: <why>"
+        auto cannot_lock = [&](int e) {
+            std::string m = "cannot lock the DAQ channel " + claim;
+            m += ": ";
+            m += path;
+            m += ": ";
+            m += std::system_category().message(e);
+            return m;
+        };
         if (fd < 0) {
-            const std::string why = std::strerror(errno);
+            std::string why = cannot_lock(errno);
             release();
-            throw std::runtime_error("cannot lock the DAQ channel " + claim + ": " + path + ": " +
-                                     why + " (daemon.lock_dir)");
+            why += " (daemon.lock_dir)";
+            throw std::runtime_error(why);
         }
         if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
             const int e = errno;
@@ -48,13 +58,16 @@ DaqChannelLock::DaqChannelLock(const std::string& dir, const std::vector<std::st
                 other.pop_back();
             ::close(fd);
             release();
-            if (e == EWOULDBLOCK)
-                throw std::runtime_error("the DAQ channel " + claim +
-                                         " is in use by another leakd (" +
-                                         (other.empty() ? "holder unknown" : other) + ", lock " +
-                                         path + "): two instances cannot share a channel");
-            throw std::runtime_error("cannot lock the DAQ channel " + claim + ": " + path + ": " +
-                                     std::strerror(e));
+            if (e == EWOULDBLOCK) {
+                std::string m = "the DAQ channel " + claim;
+                m += " is in use by another leakd (";
+                m += other.empty() ? "holder unknown" : other;
+                m += ", lock ";
+                m += path;
+                m += "): two instances cannot share a channel";
+                throw std::runtime_error(m);
+            }
+            throw std::runtime_error(cannot_lock(e));
         }
         // Ours now: say who holds it (without the text the lock still holds; another
         // instance's message then says "holder unknown").

@@ -70,10 +70,9 @@ double scale(Quantity q) {
             return 1.0e6;  // mL/s: 32.7 L/s at most
         case Quantity::h_in_m:
         case Quantity::h_out_m:
-            return 100.0;  // cm: 327 m at most
         case Quantity::t_in_c:
         case Quantity::t_out_c:
-            return 100.0;  // 0.01 °C
+            return 100.0;  // cm: 327 m at most; 0.01 °C
         case Quantity::friction:
             return 1.0e5;
         case Quantity::phi:

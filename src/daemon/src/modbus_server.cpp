@@ -12,6 +12,7 @@
 #include <poll.h>
 #include <stdexcept>
 #include <sys/eventfd.h>
+#include <system_error>
 #include <unistd.h>
 #include <utility>
 
@@ -92,7 +93,8 @@ void ModbusServer::start() {
         len = sizeof a;
     }
     listen_fd_ = ::socket(v6 ? AF_INET6 : AF_INET, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
-    if (listen_fd_ < 0) throw std::runtime_error("modbus: socket: " + std::string(strerror(errno)));
+    if (listen_fd_ < 0)
+        throw std::runtime_error("modbus: socket: " + std::system_category().message(errno));
     const int one = 1, zero = 0;
     ::setsockopt(listen_fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
     if (v6) ::setsockopt(listen_fd_, IPPROTO_IPV6, IPV6_V6ONLY, &zero, sizeof zero);
@@ -102,7 +104,7 @@ void ModbusServer::start() {
         ::close(listen_fd_);
         listen_fd_ = -1;
         throw std::runtime_error(
-            "modbus: cannot listen on " + where + ": " + strerror(e) +
+            "modbus: cannot listen on " + where + ": " + std::system_category().message(e) +
             (e == EACCES ? " (a port below 1024 needs CAP_NET_BIND_SERVICE, docs/scada.md)" : ""));
     }
     sockaddr_storage bound{};
@@ -122,7 +124,7 @@ void ModbusServer::start() {
                                   static_cast<int>(modbus_map::input_register_count));
     if (wake_fd_ < 0 || command_fd_ < 0 || !mb_->ctx || !mb_->map)
         throw std::runtime_error("modbus: cannot set up the server: " +
-                                 std::string(strerror(errno)));
+                                 std::system_category().message(errno));
     stopping_ = false;
     thread_ = std::thread([this] { run(); });
 }
@@ -244,7 +246,8 @@ void ModbusServer::accept_all(double now) {
             // poll would spin on it.
             if (errno == EMFILE || errno == ENFILE || errno == ENOBUFS || errno == ENOMEM) {
                 accept_paused_until_ = now + 0.1;
-                note(true, std::string("accept: ") + strerror(errno) + "; paused for 0.1 s");
+                note(true, std::string("accept: ") + std::system_category().message(errno) +
+                               "; paused for 0.1 s");
             }
             return;
         }
@@ -276,7 +279,8 @@ void ModbusServer::read_client(Client& c, double now) {
     if (n == 0) return close_client(c, "closed by the client", false);
     if (n < 0) {
         if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return;
-        return close_client(c, std::string("read: ") + strerror(errno), false);
+        return close_client(c, std::string("read: ") + std::system_category().message(errno),
+                            false);
     }
     c.size += static_cast<std::size_t>(n);
     process_frames(c, now);

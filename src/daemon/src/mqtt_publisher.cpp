@@ -8,6 +8,7 @@
 #include <mosquitto.h>
 #include <poll.h>
 #include <sys/eventfd.h>
+#include <system_error>
 #include <unistd.h>
 
 #include <spdlog/spdlog.h>
@@ -21,7 +22,7 @@ double now_s() {
 }
 
 std::string mosq_error(int rc) {
-    if (rc == MOSQ_ERR_ERRNO) return std::strerror(errno);
+    if (rc == MOSQ_ERR_ERRNO) return std::system_category().message(errno);
     return mosquitto_strerror(rc);
 }
 
@@ -150,7 +151,7 @@ void MqttPublisher::connect() {
     lib_error_.clear();
     mosq_ = mosquitto_new(config_.client_id.c_str(), true, this);
     if (!mosq_) {
-        drop("mosquitto_new failed: " + std::string(std::strerror(errno)));
+        drop("mosquitto_new failed: " + std::system_category().message(errno));
         return;
     }
     mosquitto_connect_callback_set(mosq_, connect_cb);

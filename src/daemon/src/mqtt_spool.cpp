@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <sys/mman.h>
 #include <sys/stat.h>
+#include <system_error>
 #include <unistd.h>
 #include <vector>
 
@@ -18,7 +19,7 @@ namespace leakd::daemon {
 namespace {
 
 std::string errno_text() {
-    return std::strerror(errno);
+    return std::system_category().message(errno);
 }
 
 bool write_all(int fd, const char* p, std::size_t n) {

@@ -13,7 +13,7 @@
 
 namespace leakd::ctl {
 
-struct FleetRow {
+struct FleetRow {  // NOLINT(bugprone-exception-escape): json members; moved, not thrown across
     std::string site, pipeline;
     std::string state;          ///< from `state`; empty when none was seen
     bool online = false;        ///< from `status`
