@@ -1,6 +1,6 @@
 #pragma once
 // Isolation by the steady-state equations of the leaking pipe, with a friction law that follows
-// the flow (docs/algorithm.md, "Steady-state isolation"):
+// the flow (docs/accuracy.md §2, "Steady-state isolation"; docs/algorithm.md, "The position"):
 //   Hin − Hout = K·[ z·F(Qin) + (Z − z)·F(Qout) ],   F(Q) = f(Q)·Q|Q|,   K = 1/(2gDA²)
 // i.e. z·a = b with a = K·(F(Qin) − F(Qout)) and b = (Hin − Hout) − K·Z·F(Qout). Every steady
 // sample after the leak has settled gives one such equation; which samples are steady is the
