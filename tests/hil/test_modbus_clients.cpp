@@ -8,8 +8,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <regex>
 #include <string>
@@ -231,6 +233,66 @@ TEST(ModbusClients, OffByDefaultAndCommandsOffUnlessAllowed) {
     EXPECT_THAT(leakd::hil::read_text(d.log),
                 HasSubstr("refused: Modbus commands are not allowed (modbus.allow_commands)"));
     EXPECT_EQ(d.status()["valves"][0]["open_percent"].get<double>(), 0.0);
+    EXPECT_EQ(d.terminate(), 0);
+}
+
+// A reload (SIGHUP) applies modbus.allow_commands, allow_from and allow_valve_tests at once
+// (docs/scada.md): they are in the file, not in --set overrides, which a reload re-applies.
+TEST(ModbusClients, AReloadAppliesTheAllowKeysAtOnce) {
+    std::string why;
+    if (!tools_present(why)) GTEST_SKIP() << why;
+    TempDir dir;
+    const std::string cfg = dir / "leakd.yaml";
+    // prototype-sim.yaml with its scenario path made absolute, and a modbus: section.
+    std::string base = leakd::hil::read_text(leakd::hil::source_dir + "/config/prototype-sim.yaml");
+    const std::string rel = "scenario: scenarios/";
+    if (const auto at = base.find(rel); at != std::string::npos)
+        base.replace(at, rel.size(), "scenario: " + leakd::hil::source_dir + "/config/scenarios/");
+    auto write = [&](const std::string& modbus) {
+        std::ofstream(cfg) << base << "\nmodbus:\n  enabled: true\n  port: 0\n" << modbus;
+    };
+    write("  allow_commands: false\n  allow_from: [127.0.0.0/8]\n");
+    Leakd d(dir, LeakdArgs{.config = cfg, .scenario = "operator-valve-test.yaml"});
+    const int port = modbus_port(d);
+    ASSERT_GT(port, 0) << leakd::hil::read_text(d.log);
+    ASSERT_EQ(d.ctl("watch --until MONITORING --max-time 60").code, 0);
+    auto applied = [&](std::size_t count) {
+        return leakd::hil::wait_for(
+            [&] {
+                const std::string log = leakd::hil::read_text(d.log);
+                std::size_t n = 0;
+                for (auto at = log.find("applied (valve tests"); at != std::string::npos;
+                     at = log.find("applied (valve tests", at + 1))
+                    ++n;
+                return n >= count;
+            },
+            20);
+    };
+
+    // Commands off: the valve coil is refused.
+    EXPECT_EQ(pymodbus(port, "coil 8 1")["exception"], 1);
+    EXPECT_EQ(d.status()["valves"][0]["open_percent"].get<double>(), 0.0);
+
+    // Allowed in the file and reloaded: the same write opens V-1.
+    write("  allow_commands: true\n  allow_valve_tests: true\n  allow_from: [127.0.0.0/8]\n");
+    ASSERT_EQ(::kill(d.pid(), SIGHUP), 0);
+    ASSERT_TRUE(applied(1)) << leakd::hil::read_text(d.log);
+    EXPECT_TRUE(pymodbus(port, "coil 8 1").value("ok", false));
+    EXPECT_TRUE(leakd::hil::wait_for(
+        [&] {
+            const json st = d.status();
+            return st.is_object() && st["valves"][0]["open_percent"].get<double>() > 0.0;
+        },
+        20))
+        << "V-1 did not open";
+
+    // 127.0.0.1 taken off the allow-list and reloaded: refused again, and logged with the address.
+    write("  allow_commands: true\n  allow_valve_tests: true\n  allow_from: [127.0.0.2]\n");
+    ASSERT_EQ(::kill(d.pid(), SIGHUP), 0);
+    ASSERT_TRUE(applied(2)) << leakd::hil::read_text(d.log);
+    EXPECT_EQ(pymodbus(port, "coil 8 0")["exception"], 1);
+    EXPECT_THAT(leakd::hil::read_text(d.log),
+                HasSubstr("the client's address is not in modbus.allow_from"));
     EXPECT_EQ(d.terminate(), 0);
 }
 
