@@ -2,6 +2,7 @@
 // detector, on the nominal plant and on plants it was not tuned to. Release build only (`long`).
 
 #include <cmath>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -170,5 +171,45 @@ INSTANTIATE_TEST_SUITE_P(
         Instruments{"config/scenarios/instruments/combined-leak-free-6h.yaml", true, false},
         Instruments{"config/scenarios/instruments/head-noise-x10-leak-free-6h.yaml", false, false},
         Instruments{"config/scenarios/instruments/flow-noise-x5-leak-free-6h.yaml", false, false}));
+
+// Leaks imposed on the real bench's leak-free recordings (as scripts/accuracy-report's real
+// rows, with its five seeds): on runs 2 and 4 every 2 % and 1 % leak is found, with no false
+// alarm, and the interval covers the truth in five of six isolated cases or more (the report:
+// 30 of 30 and 27 of 30). On run 4 three of the fifteen 1 % leaks were found while Φ was learnt
+// from the tail of its meters' 5 % offset (docs/algorithm.md, "The alarm threshold"). Run 1's
+// meters wander by half a 1 % leak between minutes: it finds 27 of 30, and is not here.
+struct RealRecording {
+    const char* recording;
+    std::optional<double> to_s;
+};
+
+void PrintTo(const RealRecording& r, std::ostream* os) {
+    *os << r.recording;
+}
+
+class ImposedOnRealData : public testing::TestWithParam<RealRecording> {};
+
+TEST_P(ImposedOnRealData, EveryLeakIsFoundAndTheIntervalCoversIt) {
+    const auto& p = GetParam();
+    sim::ImposeOptions impose;
+    impose.recording = test::source_path(std::string("tests/data/whut-bench/") + p.recording);
+    impose.to_s = p.to_s;
+    impose.loop = true;
+    const auto results = test::sweep(test::sim_config(), "config/scenarios/experiment1.yaml", 5,
+                                     {10.0, 42.0, 75.0}, "1%,2%", impose);
+    int covered = 0, isolated = 0;
+    for (const auto& g : test::groups(results)) {
+        SCOPED_TRACE(g.leak + " at " + std::to_string(g.position_m) + " m");
+        EXPECT_EQ(g.false_alarms(), 0);
+        EXPECT_EQ(g.detected(), static_cast<int>(g.runs.size()));
+        covered += g.covered();
+        isolated += g.isolated();
+    }
+    EXPECT_GE(6 * covered, 5 * isolated) << covered << "/" << isolated;
+}
+
+INSTANTIATE_TEST_SUITE_P(Bench, ImposedOnRealData,
+                         testing::Values(RealRecording{"run2-2pumps.csv", std::nullopt},
+                                         RealRecording{"run4-4pumps.csv", 770.0}));
 
 }  // namespace

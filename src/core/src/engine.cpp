@@ -192,10 +192,15 @@ Estimate Engine::step(const Sample& s) {
         const double offset = flow_offset();
         // How long the offset has been taken off (16)'s residuals: while its memory still holds
         // residuals from before, Φ is not learnt (LearnerInput::phi_usable).
-        if (config_.learning && config_.learn_flow_offset && learner_.offset_valid())
-            ++offset_on_samples_;
+        if (config_.learning && config_.learn_flow_offset && learner_.offset_valid()) {
+            // Φ as the offset is first taken off: what the memory of (16) still holds of the
+            // residuals from before, fading as λ^n.
+            if (offset_on_samples_++ == 0 && std::isfinite(last_phi_))
+                phi_before_offset_ = std::abs(last_phi_);
+        }
         const double phi =
             detector_.update(r_in - 0.5 * offset, r_out + 0.5 * offset);  // (15)–(16)
+        last_phi_ = phi;
         locator_.update(r_in - 0.5 * offset, r_out + 0.5 * offset, q_in_hat, q_out_hat);  // (19)
         magnitude_.push(r_in - r_out - offset);                                           // (20)
         balance_.push(q_in - q_out - offset);
@@ -206,7 +211,8 @@ Estimate Engine::step(const Sample& s) {
             li.offset_applied = offset;
             li.phi_usable =
                 offset_on_samples_ == 0 ||
-                static_cast<double>(offset_on_samples_) * (1.0 - config_.correlation_lambda) >= 3.0;
+                static_cast<double>(offset_on_samples_) * (1.0 - config_.correlation_lambda) >=
+                    phi_settling_time_constants(0.5 * std::abs(q_in + q_out));
             learner_.add(li, steadiness_);
         }
         if (config_.adaptive_threshold && !frozen_) {
@@ -420,6 +426,18 @@ double Engine::reynolds_per_flow(const Sample& s) {
     if (have_temperature_)
         rpf_ = pipe_.diameter_m / (pipe_.area_m2 * water_kinematic_viscosity(t_filtered_c_));
     return rpf_;
+}
+
+double Engine::phi_settling_time_constants(double q_op) const {
+    // Φ is learnt once λ^n·|Φ₀| (the pre-offset residuals' share, Φ₀ being Φ as the offset was
+    // first taken off) is below the floor's Φ, and after at least three time constants
+    // (docs/algorithm.md, "The alarm threshold"). A real pair of meters that differ by 5 % gave
+    // a Φ₀ 170 times the floor: after three time constants its tail was still 8 times it, and Φ's
+    // learnt spread, and so the threshold, was 7 times that of a start without it.
+    constexpr double min_time_constants = 3.0;
+    const double floor = std::abs(phi_of_leak(config_.threshold_floor_leak_fraction, q_op));
+    if (!(floor > 0.0) || !(phi_before_offset_ > floor)) return min_time_constants;
+    return std::max(min_time_constants, std::log(phi_before_offset_ / floor));
 }
 
 double Engine::phi_of_leak(double fraction, double q) const {

@@ -432,4 +432,34 @@ TEST(EngineLearning, AMeterOffsetIsLearntAndRaisesNoAlarm) {
     EXPECT_NEAR(e.leak_flow_balance_m3s, 0.0, 1e-9);
 }
 
+// docs/algorithm.md, "The alarm threshold": Φ is learnt only once what (16)'s memory holds of the
+// residuals from before the offset was taken off, λ^n·|Φ₀|, is below the floor's Φ. With meters
+// 5 % apart, Φ₀ is (5/0.39)² ≈ 164 floors: after the former three time constants its tail was
+// still 8 floors, and Φ's learnt spread (so the threshold, mean − 20·spread) came from that tail.
+TEST(EngineLearning, PhiIsLearntOnlyOnceTheLargeOffsetsTailHasFaded) {
+    auto cfg = test::prototype_engine(2);
+    cfg.startup_s = 10.0;
+    cfg.learning = true;
+    cfg.learning_time_constant_s = 600.0;
+    cfg.learning_delay_s = 10.0;
+    cfg.steadiness_block_s = 2.0;
+    cfg.learning_min_s = 30.0;
+    cfg.adaptive_threshold = true;
+    cfg.threshold_min_s = 30.0;
+    core::Engine engine(cfg);
+    const double q = test::dw_flow(cfg.pipe, 0.019, 5.0, 2.0);
+    const double offset = 0.05 * q;
+    const double floor = 11.0 * 0.25 * (0.0039 * q) * (0.0039 * q);  // −(m+1)·(ρ_f·Q/2)²
+    core::Estimate e;
+    for (int k = 0; k < 6000; ++k) {
+        const double w = 2e-3 * q * std::sin(0.7 * k);  // fast noise: Φ's own spread is small
+        e = engine.step(
+            test::steady_sample(k * cfg.sample_period_s, q + offset + w, q - w, 5.0, 2.0));
+        ASSERT_EQ(e.events & core::event::alarm, 0u) << "at sample " << k;
+    }
+    // 2.1 floors; with three time constants it was 15.6.
+    EXPECT_LE(e.threshold, -floor * (1.0 - 1e-9));
+    EXPECT_GT(e.threshold, -4.0 * floor);
+}
+
 }  // namespace

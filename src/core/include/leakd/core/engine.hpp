@@ -64,6 +64,8 @@ class Engine {
     double reynolds_per_flow(const Sample& s);
     /// Φ's level for a leak of `fraction` of the flow q at the pipe's middle.
     [[nodiscard]] double phi_of_leak(double fraction, double q) const;
+    /// Time constants of (16)'s memory before Φ is learnt, once the offset is taken off.
+    [[nodiscard]] double phi_settling_time_constants(double q_op) const;
     void place(Estimate& e, double z, double ci) const;
 
     EngineConfig config_;
@@ -87,6 +89,8 @@ class Engine {
     double t_filtered_c_ = 0.0;
     bool have_temperature_ = false;
     std::uint64_t offset_on_samples_ = 0;  ///< since the learnt offset is taken off the residuals
+    double phi_before_offset_ = 0.0;       ///< |Φ| as the offset was first taken off
+    double last_phi_ = 0.0;                ///< the previous sample's Φ
     FrictionLaw law_;                      ///< after the alarm
     bool use_law_ = false;                 ///< the observer follows law_ per reach after the alarm
     double threshold_ = 0.0;               ///< a, adaptive or configured
