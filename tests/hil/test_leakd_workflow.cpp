@@ -156,6 +156,30 @@ TEST(LeakdWorkflow, CheckConfig) {
     EXPECT_THAT(r.out, HasSubstr(dir / "bad.yaml"));
 }
 
+// The optional temperature inputs reach the operator: `leakctl status` has a temperature row
+// and the status reply's `measured` their values (docs/protocol.md); without them, neither.
+TEST(LeakdWorkflow, TheStatusShowsTheMeasuredTemperatures) {
+    TempDir dir;
+    Leakd d(dir,
+            leakd::hil::LeakdArgs{
+                .scenario = leakd::hil::source_dir + "/config/scenarios/instruments/warming.yaml",
+                .extra = {"--set", "daq.inputs.t_in={channel: 4, at_4ma: 0.0, at_20ma: 50.0}"}});
+    ASSERT_TRUE(d.wait_plant_time(5.0));
+    const json st = d.status();
+    ASSERT_TRUE(st["measured"]["t_in_c"].is_number()) << st.dump();
+    // warming.yaml's water is at 20 degC at the start (the transmitter has its own noise).
+    EXPECT_NEAR(st["measured"]["t_in_c"].get<double>(), 20.0, 0.5);
+    EXPECT_TRUE(st["measured"]["t_out_c"].is_null());
+    EXPECT_THAT(d.ctl("status").out, HasSubstr("temperature"));
+    EXPECT_EQ(d.terminate(), 0);
+    TempDir plain_dir;
+    Leakd plain(plain_dir, "experiment1.yaml");
+    ASSERT_TRUE(plain.wait_plant_time(5.0));
+    EXPECT_TRUE(plain.status()["measured"]["t_in_c"].is_null());
+    EXPECT_THAT(plain.ctl("status").out, Not(HasSubstr("temperature")));
+    EXPECT_EQ(plain.terminate(), 0);
+}
+
 TEST(LeakdWorkflow, SigtermMidRunExitsCleanlyAndTheRecordingReplaysToTheSameAlarm) {
     TempDir dir;
     Leakd d(dir, "experiment1.yaml");  // a scripted leak at V-1's position at 600 s

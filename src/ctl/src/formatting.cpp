@@ -33,6 +33,10 @@ std::string lps(double m3s) {
 std::string metres(double m) {
     return std::isfinite(m) ? f("%.3f m", m) : "-";
 }
+std::string celsius(double c) {
+    return std::isfinite(c) ? f("%.2f degC", c) : "-";
+}
+
 std::string g(double v, const char* format = "%.4g") {
     return std::isfinite(v) ? f(format, v) : "-";
 }
@@ -85,6 +89,10 @@ std::string status_table(const json& s) {
                          lps(num(e, "q_out_hat_m3s")).c_str()));
     out += row("head", f("%-18s %-18s", metres(num(m, "h_in_m")).c_str(),
                          metres(num(m, "h_out_m")).c_str()));
+    // The optional temperature inputs (daq.inputs.t_in, t_out): a row only when one is read.
+    const double t_in = num(m, "t_in_c"), t_out = num(m, "t_out_c");
+    if (std::isfinite(t_in) || std::isfinite(t_out))
+        out += row("temperature", f("%-18s %-18s", celsius(t_in).c_str(), celsius(t_out).c_str()));
     out += row("residual",
                f("%-18s %-18s", lps(num(e, "r_in_m3s")).c_str(), lps(num(e, "r_out_m3s")).c_str()));
     const json& det = s.value("detector", json::object());

@@ -48,7 +48,10 @@ json status_report(const StatusSources& s, bool with_histograms) {
     r["measured"] = {{"q_in_m3s", number(e.q_in_m3s)},
                      {"q_out_m3s", number(e.q_out_m3s)},
                      {"h_in_m", number(e.h_in_m)},
-                     {"h_out_m", number(e.h_out_m)}};
+                     {"h_out_m", number(e.h_out_m)},
+                     // The optional temperature inputs: null when not measured or failed.
+                     {"t_in_c", number(snap.sample.t_in_c)},
+                     {"t_out_c", number(snap.sample.t_out_c)}};
     json raw = json::object();
     json faults = json::object();
     for (std::size_t i = 0; i < core::channel_count; ++i) {

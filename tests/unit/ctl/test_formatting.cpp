@@ -65,4 +65,16 @@ TEST(LeakctlFormatting, TheStatusMqttRowCountsTheDroppedEstimates) {
                           "estimates dropped (Connection refused)"));
 }
 
+TEST(LeakctlFormatting, TheStatusShowsTheTemperaturesWhenTheyAreRead) {
+    json status = {{"state", "MONITORING"},
+                   {"t_s", 10.0},
+                   {"measured", {{"q_in_m3s", 4.9e-3}, {"t_in_c", nullptr}, {"t_out_c", nullptr}}}};
+    EXPECT_THAT(status_table(status), Not(HasSubstr("temperature")));
+    status["measured"]["t_in_c"] = 18.25;
+    const std::string table = status_table(status);
+    EXPECT_THAT(table, HasSubstr("temperature"));
+    EXPECT_THAT(table, HasSubstr("18.25 degC"));
+    EXPECT_THAT(table, HasSubstr("-"));  // the outlet's, not read
+}
+
 }  // namespace
