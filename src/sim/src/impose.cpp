@@ -406,7 +406,7 @@ ImposedData Imposer::compose(const PlantSeries& leak, double shift_s) const {
     for (auto& v : d.values)
         v.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
-        d.t_s[k] = static_cast<double>(k + 1) * dt;
+        d.t_s[k] = static_cast<double>(k) * dt;  // the plant's sample k is at k·Δt (run_noise_free)
         for (std::size_t c = 0; c < 2; ++c) {
             // q = q_plant · q_real / mean(q_in,real) · flow_scale, plus the leak's effect.
             const double plant = no_leak_.values[c][k];

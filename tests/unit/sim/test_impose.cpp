@@ -123,7 +123,8 @@ TEST(Impose, ConstantRecordingGivesThePlantsLeakRunExactly) {
             ASSERT_EQ(d.values[1][k], t.q_out_m3s) << k;
             ASSERT_EQ(d.values[2][k], t.h_in_m) << k;
             ASSERT_EQ(d.values[3][k], t.h_out_m) << k;
-            ASSERT_DOUBLE_EQ(d.t_s[k], static_cast<double>(k + 1) * dt);
+            // Stamped with the plant's time, as SimDaq's samples are in `leaksim run`.
+            ASSERT_DOUBLE_EQ(d.t_s[k], static_cast<double>(k) * dt);
         }
         ASSERT_TRUE(d.truth);
         EXPECT_DOUBLE_EQ(d.truth->leak_start_s, 60.0);
