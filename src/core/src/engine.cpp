@@ -193,14 +193,13 @@ Estimate Engine::step(const Sample& s) {
         // How long the offset has been taken off (16)'s residuals: while its memory still holds
         // residuals from before, Φ is not learnt (LearnerInput::phi_usable).
         if (config_.learning && config_.learn_flow_offset && learner_.offset_valid()) {
-            // Φ as the offset is first taken off: what the memory of (16) still holds of the
-            // residuals from before, fading as λ^n.
-            if (offset_on_samples_++ == 0 && std::isfinite(last_phi_))
-                phi_before_offset_ = std::abs(last_phi_);
+            // Φ as the offset is first taken off (the last one without it): what the memory of
+            // (16) still holds of the residuals from before, fading as λ^n.
+            if (offset_on_samples_++ == 0 && std::isfinite(detector_.value()))
+                phi_before_offset_ = std::abs(detector_.value());
         }
         const double phi =
             detector_.update(r_in - 0.5 * offset, r_out + 0.5 * offset);  // (15)–(16)
-        last_phi_ = phi;
         locator_.update(r_in - 0.5 * offset, r_out + 0.5 * offset, q_in_hat, q_out_hat);  // (19)
         magnitude_.push(r_in - r_out - offset);                                           // (20)
         balance_.push(q_in - q_out - offset);

@@ -407,17 +407,24 @@ TEST(LeakFreeLearner, TheOffsetsDriftingFilterIsFedAndCountsItsDegreesOfFreedom)
     EXPECT_GE(s.level_dof, 1.0);
 }
 
-TEST(EngineLearning, AMeterOffsetIsLearntAndRaisesNoAlarm) {
+/// The prototype's engine learning from a short start: a 10 s delay line, 2 s steadiness blocks
+/// (decided within it), 30 s of data before the offset and the threshold are learnt.
+core::EngineConfig quick_learning_engine(double time_constant_s) {
     auto cfg = test::prototype_engine(2);
     cfg.startup_s = 10.0;
     cfg.learning = true;
-    cfg.learning_time_constant_s = 30.0;
+    cfg.learning_time_constant_s = time_constant_s;
     cfg.learning_delay_s = 10.0;
-    cfg.steadiness_block_s = 2.0;  // decided within the 10 s delay
+    cfg.steadiness_block_s = 2.0;
     cfg.learning_min_s = 30.0;
     cfg.adaptive_threshold = true;
-    cfg.threshold_floor_leak_fraction = 1e-4;  // −Φ ≥ 2.75·(Q·1e-4/2)²·4 ≈ 7e-13 or more
     cfg.threshold_min_s = 30.0;
+    return cfg;
+}
+
+TEST(EngineLearning, AMeterOffsetIsLearntAndRaisesNoAlarm) {
+    auto cfg = quick_learning_engine(30.0);
+    cfg.threshold_floor_leak_fraction = 1e-4;  // −Φ ≥ 2.75·(Q·1e-4/2)²·4 ≈ 7e-13 or more
     core::Engine engine(cfg);
     const double q = test::dw_flow(cfg.pipe, 0.019, 5.0, 2.0);
     const double offset = 4.6e-6;  // 0.1 % of the flow: −Φ ≈ 2.75·δ² = 5.8e-11 without learning
@@ -437,19 +444,12 @@ TEST(EngineLearning, AMeterOffsetIsLearntAndRaisesNoAlarm) {
 // 5 % apart, Φ₀ is (5/0.39)² ≈ 164 floors: after the former three time constants its tail was
 // still 8 floors, and Φ's learnt spread (so the threshold, mean − 20·spread) came from that tail.
 TEST(EngineLearning, PhiIsLearntOnlyOnceTheLargeOffsetsTailHasFaded) {
-    auto cfg = test::prototype_engine(2);
-    cfg.startup_s = 10.0;
-    cfg.learning = true;
-    cfg.learning_time_constant_s = 600.0;
-    cfg.learning_delay_s = 10.0;
-    cfg.steadiness_block_s = 2.0;
-    cfg.learning_min_s = 30.0;
-    cfg.adaptive_threshold = true;
-    cfg.threshold_min_s = 30.0;
+    const auto cfg = quick_learning_engine(600.0);
     core::Engine engine(cfg);
     const double q = test::dw_flow(cfg.pipe, 0.019, 5.0, 2.0);
     const double offset = 0.05 * q;
-    const double floor = 11.0 * 0.25 * (0.0039 * q) * (0.0039 * q);  // −(m+1)·(ρ_f·Q/2)²
+    const double half = 0.5 * cfg.threshold_floor_leak_fraction * q;  // −(m+1)·(ρ_f·Q/2)²
+    const double floor = static_cast<double>(cfg.correlation_shifts + 1) * half * half;
     core::Estimate e;
     for (int k = 0; k < 6000; ++k) {
         const double w = 2e-3 * q * std::sin(0.7 * k);  // fast noise: Φ's own spread is small

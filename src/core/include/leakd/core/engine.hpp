@@ -90,7 +90,6 @@ class Engine {
     bool have_temperature_ = false;
     std::uint64_t offset_on_samples_ = 0;  ///< since the learnt offset is taken off the residuals
     double phi_before_offset_ = 0.0;       ///< |Φ| as the offset was first taken off
-    double last_phi_ = 0.0;                ///< the previous sample's Φ
     FrictionLaw law_;                      ///< after the alarm
     bool use_law_ = false;                 ///< the observer follows law_ per reach after the alarm
     double threshold_ = 0.0;               ///< a, adaptive or configured
