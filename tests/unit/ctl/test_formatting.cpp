@@ -74,7 +74,8 @@ TEST(LeakctlFormatting, TheStatusShowsTheTemperaturesWhenTheyAreRead) {
     const std::string table = status_table(status);
     EXPECT_THAT(table, HasSubstr("temperature"));
     EXPECT_THAT(table, HasSubstr("18.25 degC"));
-    EXPECT_THAT(table, HasSubstr("-"));  // the outlet's, not read
+    // The outlet's, not read: a dash in its column (%-18s after the inlet's).
+    EXPECT_THAT(table, HasSubstr("18.25 degC         -"));
 }
 
 }  // namespace
