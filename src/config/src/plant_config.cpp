@@ -136,6 +136,7 @@ void read_sensor_overrides(YamlMap m, plant::SensorSpec& s) {
     s.slow_noise_time_s = m.number("slow_noise_time_s", s.slow_noise_time_s, Range::positive());
     s.speed_gain = m.number("speed_gain", s.speed_gain, Range::non_negative());
     s.bias = m.number("bias", s.bias, Range::any());
+    s.gain_error = m.number("gain_error", s.gain_error, Range::closed(-0.5, 0.5));
     s.quantum = m.number("quantum", s.quantum, Range::non_negative());
     if (s.quantum > s.range_max - s.range_min)
         m.fail("quantum", "a quantum of " + fmt(s.quantum) + " exceeds the instrument's span (" +

@@ -71,7 +71,7 @@ void Instrument::start(double value, double speed) {
     next_refresh_s_ = spec_.update_period_s;
     slow_ = normal_(noise_rng_);  // from the stationary distribution
     const double level = noise_level(speed);
-    unfaulted_ = value + spec_.bias +
+    unfaulted_ = value * (1.0 + spec_.gain_error) + spec_.bias +
                  level * (spec_.noise_std * normal_(noise_rng_) + spec_.slow_noise_std * slow_);
     reading_ = quantise(unfaulted_);
     publish();
@@ -123,8 +123,8 @@ void Instrument::refresh(double t_s, double raw, double interval_s, double speed
         spec_.slow_noise_time_s > 0.0 ? std::exp(-interval_s / spec_.slow_noise_time_s) : 0.0;
     slow_ = rho * slow_ + std::sqrt(1.0 - rho * rho) * normal_(noise_rng_);
     const double white = normal_(noise_rng_);
-    unfaulted_ =
-        raw + spec_.bias + level * (spec_.noise_std * white + spec_.slow_noise_std * slow_);
+    unfaulted_ = raw * (1.0 + spec_.gain_error) + spec_.bias +
+                 level * (spec_.noise_std * white + spec_.slow_noise_std * slow_);
 
     // The last listed fault active at t_s wins.
     const ActiveFault* active = nullptr;

@@ -37,6 +37,9 @@ void check_sensor(const SensorSpec& x, const std::string& key) {
     positive(x.slow_noise_time_s, key + ".slow_noise_time_s");
     non_negative(x.speed_gain, key + ".speed_gain");
     finite(x.bias, key + ".bias");
+    if (!(std::abs(x.gain_error) <= 0.5))
+        throw PlantError(key + ".gain_error",
+                         "must be within -0.5 to 0.5 (a span error of at most 50 %)");
     non_negative(x.quantum, key + ".quantum");
     if (x.quantum > x.range_max - x.range_min)
         throw PlantError(key + ".quantum", "exceeds the instrument's span");

@@ -126,7 +126,7 @@ TEST(Scenarios, EverySection) {
   - {t_s: 700, valve: V-2, open_percent: 50}
   - {t_s: 800, position_m: 64.5, emitter_coeff: 2.0e-5, opening_s: 0.5}
 sensors:
-  q_in: {noise_std: 2.0e-5, bias: 1.0e-6}
+  q_in: {noise_std: 2.0e-5, bias: 1.0e-6, gain_error: -0.02}
 faults:
   - {t_s: 300, channel: h_out, kind: open_loop}
   - {t_s: 310, channel: q_in, kind: short, current_ma: 24.0, duration_s: 5}
@@ -159,6 +159,7 @@ plant:
     EXPECT_EQ(s.plant->numerics.friction_table_points, 4096);
     EXPECT_DOUBLE_EQ(s.plant->sensors.channels[0].noise_std, 2.0e-5);
     EXPECT_DOUBLE_EQ(s.plant->sensors.channels[0].bias, 1.0e-6);
+    EXPECT_DOUBLE_EQ(s.plant->sensors.channels[0].gain_error, -0.02);
     EXPECT_DOUBLE_EQ(s.plant->sensors.channels[1].noise_std, 1.0e-5);  // untouched
     // The configuration's own plant is not changed by a scenario.
     EXPECT_EQ(sim_config().plant->reaches, 68);
@@ -370,6 +371,8 @@ TEST(ScenarioInstruments, SensorKeyErrors) {
                  "quantum: 7.5", "exceeds the instrument's span (7)");
     expect_error(base + "sensors:\n  q_out: {hold_s: -1}\n", "sensors.q_out.hold_s", "hold_s: -1",
                  "out of range");
+    expect_error(base + "sensors:\n  q_out: {gain_error: 0.7}\n", "sensors.q_out.gain_error",
+                 "gain_error: 0.7", "out of range");
     expect_error(base + "sensors:\n  q_out: {holds: 0.354}\n", "sensors.q_out.holds", "holds",
                  "unknown key");
     expect_error(base + "sensors:\n  t_in: {noise_std: 0.05}\n", "sensors.t_in", "t_in",
@@ -414,7 +417,19 @@ TEST(ScenarioInstruments, EveryInstrumentsScenarioLoads) {
         EXPECT_NO_THROW((void)load_scenario(f.path().string(), sim_config())) << f.path();
         ++n;
     }
-    EXPECT_EQ(n, 16);  // eight instrument cases, each as a leak template and leak-free for 6 h
+    EXPECT_EQ(n, 20);  // ten instrument cases, each as a leak template and leak-free for 6 h
+}
+
+TEST(ScenarioInstruments, TheMeterScenariosGiveTheOutletMeterItsSpanError) {
+    const auto span =
+        load_scenario(scenario_path("instruments/meter-span-error.yaml"), sim_config());
+    EXPECT_DOUBLE_EQ(span.plant->sensors.channels[1].gain_error, 0.03);
+    EXPECT_DOUBLE_EQ(span.plant->sensors.channels[0].gain_error, 0.0);
+    const auto bench = load_scenario(
+        scenario_path("instruments/bench-like-meters-leak-free-6h.yaml"), sim_config());
+    EXPECT_DOUBLE_EQ(bench.plant->sensors.channels[1].gain_error, -0.126);
+    EXPECT_DOUBLE_EQ(bench.plant->sensors.channels[1].bias, 5.4e-4);
+    EXPECT_TRUE(bench.leaks.empty());
 }
 
 TEST(ScenarioInstruments, TheInstrumentsScenariosSayWhatTheyAre) {

@@ -240,6 +240,34 @@ TEST(InstrumentDamping, ADampedMeterOnThePlantLagsThenSettles) {
     EXPECT_LT(lag_at_8s(2.0), lag_at_8s(5.0));
 }
 
+TEST(InstrumentSpanError, ScalesTheValueBeforeTheBias) {
+    SensorSpec s = bare();
+    // (1 + 0.03)·2.0 = 2.06; with a bias of −0.01: 2.05; a −12.6 % span: 0.874·2.0 = 1.748.
+    s.gain_error = 0.03;
+    EXPECT_DOUBLE_EQ(reading(s, 2.0), 2.06);
+    s.bias = -0.01;
+    EXPECT_DOUBLE_EQ(reading(s, 2.0), 2.05);
+    s.bias = 0.0;
+    s.gain_error = -0.126;
+    EXPECT_DOUBLE_EQ(reading(s, 2.0), 1.748);
+    // Two meters that differ by their spans differ by a fraction of the flow: 3 % of each.
+    s.gain_error = 0.03;
+    EXPECT_NEAR(reading(s, 4.6e-3) - 4.6e-3, 1.38e-4, 1e-15);
+    EXPECT_NEAR(reading(s, 4.9e-3) - 4.9e-3, 1.47e-4, 1e-15);
+}
+
+TEST(InstrumentSpanError, BeyondHalfTheSpanIsRefused) {
+    PlantConfig c = test::prototype_config();
+    c.sensors.channels[1].gain_error = 0.6;
+    try {
+        validate(c);
+        FAIL() << "expected a PlantError";
+    } catch (const PlantError& e) {
+        EXPECT_EQ(e.key(), "plant.sensors.q_out.gain_error");
+        EXPECT_NE(e.message().find("-0.5 to 0.5"), std::string::npos);
+    }
+}
+
 TEST(InstrumentDamping, BothLagsAreRefused) {
     PlantConfig c = test::prototype_config();
     c.sensors.channels[2].time_constant_s = 0.03;  // rise_time_s is 0.06 already

@@ -118,6 +118,10 @@ struct SensorSpec {
     double slow_noise_time_s = 30.0;  ///< its correlation time
     double speed_gain = 1.0;          ///< how the noise grows with pump speed (see above)
     double bias = 0.0;                ///< constant offset, SI units
+    /// Span (gain) error: the reading is (1 + gain_error) times the value, before the bias, as a
+    /// meter calibrated a few per cent off. Two meters with different span errors differ by a
+    /// fraction of the flow, not by a constant (tests/data/whut-bench).
+    double gain_error = 0.0;
     /// τ of the first-order lag, the alternative to rise_time_s (t_r = τ·ln 9): a damped
     /// meter. 0 = none; at most one of the two is non-zero.
     double time_constant_s = 0.0;
