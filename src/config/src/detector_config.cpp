@@ -114,6 +114,8 @@ void load_detector_section(YamlMap d, core::EngineConfig& e) {
         e.learning_correlation_s =
             l->number("correlation_s", e.learning_correlation_s, Range::positive());
         e.learn_flow_offset = l->boolean("flow_offset", e.learn_flow_offset);
+        e.learning_offset_flow_slope_max = l->number(
+            "flow_offset_slope_max", e.learning_offset_flow_slope_max, Range::closed(0.0, 1.0));
         e.learning_level_trend =
             l->choice<core::LevelTrend>("level_trend", e.learning_level_trend,
                                         {{"off", core::LevelTrend::off},

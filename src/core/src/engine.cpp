@@ -30,7 +30,7 @@ Engine::Engine(const EngineConfig& config)
            config.friction_law_exponent, config.learning_shape_time_constant_s,
            1.0 / (2.0 * config.pipe.gravity_ms2 * pipe_.diameter_m * pipe_.area_m2 * pipe_.area_m2),
            config.pipe.length_m, config.learning_correlation_s,
-           config.learning_level_trend != LevelTrend::off}),
+           config.learning_level_trend != LevelTrend::off, config.learning_offset_flow_slope_max}),
       steadiness_({.sample_period_s = config.sample_period_s,
                    .block_s = config.steadiness_block_s,
                    .sigmas = config.steadiness_sigmas,
@@ -188,8 +188,10 @@ Estimate Engine::step(const Sample& s) {
         const double r_in = q_in - q_in_hat;
         const double r_out = q_out - q_out_hat;
         // The meters' learnt differential offset looks like a leak to (14): remove it, split
-        // evenly, before correlating.
-        const double offset = flow_offset();
+        // evenly, before correlating; at the present flow (docs/algorithm.md, "The meters'
+        // offset and the flow").
+        q_mean_ = 0.5 * (q_in + q_out);
+        const double offset = flow_offset(q_mean_);
         // How long the offset has been taken off (16)'s residuals: while its memory still holds
         // residuals from before, Φ is not learnt (LearnerInput::phi_usable).
         if (config_.learning && config_.learn_flow_offset && learner_.offset_valid()) {
@@ -229,7 +231,7 @@ Estimate Engine::step(const Sample& s) {
                 // (docs/algorithm.md, "The alarm threshold").
                 if (config_.learn_flow_offset && l.offset_valid)
                     threshold_ =
-                        std::min(threshold_, phi_of_leak(1.0, l.flow_offset_std) *
+                        std::min(threshold_, phi_of_leak(1.0, l.offset_std_at(q_mean_)) *
                                                  (1.0 + std::sqrt(2.0) * config_.threshold_sigmas));
             } else {
                 threshold_ = phi_of_leak(config_.threshold_default_leak_fraction, q_op);
@@ -275,11 +277,12 @@ Estimate Engine::step(const Sample& s) {
                     // leak (different operating points: independent), for each head.
                     steady_.set_head_bias(std::hypot(head_resolution_[0].mean_bias(),
                                                      head_resolution_[1].mean_bias()));
-                    if (learnt_.valid && config_.learn_flow_offset)
-                        steady_.set_offset_uncertainty(
-                            std::sqrt(learnt_.flow_offset_std * learnt_.flow_offset_std +
-                                      learnt_.flow_offset_drift *
+                    if (learnt_.valid && config_.learn_flow_offset) {
+                        const double sd = learnt_.offset_std_at(learnt_.flow);
+                        steady_.set_offset_uncertainty(std::sqrt(
+                            sd * sd + learnt_.flow_offset_drift *
                                           std::max(0.0, s.t_s - learnt_.flow_offset_time_s)));
+                    }
                     if (deciding && k_ > isolate_from_ && !bridged)
                         steady_.add(q_in, q_out, h_in, h_out, block, s.t_s);
                     if (decided)
@@ -331,7 +334,7 @@ Estimate Engine::step(const Sample& s) {
     e.threshold = threshold_;
     if (config_.learning) {
         const LearntState l = learnt();
-        e.flow_offset_m3s = flow_offset();
+        e.flow_offset_m3s = flow_offset(q_mean_);
         if (l.valid) e.phi_std = l.phi_std;
     }
     if (positions_.size() > 0) {
@@ -381,9 +384,9 @@ void Engine::raise_alarm(double t_s) {
         // learning, none known).
         const double rel = learnt ? learnt_.law_relative_std : 0.0;
         const double offset_std =
-            learnt && config_.learn_flow_offset ? learnt_.flow_offset_std : 0.0;
-        steady_.start(use_law_ ? law_ : FrictionLaw::constant_f(friction_frozen_), flow_offset(),
-                      rel, offset_std);
+            learnt && config_.learn_flow_offset ? learnt_.offset_std_at(learnt_.flow) : 0.0;
+        steady_.start(use_law_ ? law_ : FrictionLaw::constant_f(friction_frozen_),
+                      flow_offset(q_mean_), rel, offset_std);
         if (learnt) steady_.set_uncertainty_dof(learnt_.level_dof, learnt_.offset_dof);
         const LevelForecast& lf = learnt_.level_forecast;
         // The slope after the alarm is fitted; the learnt one is its prior, with its variance
@@ -479,10 +482,12 @@ void Engine::step_observer(double h_in, double h_out, bool first_substeps) {
     }
 }
 
-double Engine::flow_offset() const {
+double Engine::flow_offset(double q) const {
     if (!config_.learning || !config_.learn_flow_offset) return 0.0;
     const LearntState l = learnt();
-    return l.offset_valid ? l.flow_offset : 0.0;
+    // After the alarm, the offset at the flow before the leak: the leak moves (Qin + Qout)/2
+    // too, and that is not the meters' operating point moving.
+    return l.offset_valid ? l.offset_at(frozen_ ? l.flow : q) : 0.0;
 }
 
 bool Engine::acknowledge() {

@@ -58,10 +58,11 @@ void LeakFreeLearner::add(const LearnerInput& in, const SteadinessDetector& stea
     drop_.add(x.h_in - x.h_out, w);
     // Φ describes the leak-free pipe once the offset is known, with that offset: corrected
     // from the one it was computed with.
-    if (offset_valid() && x.phi_usable) {
-        const double phi = x.has_moments ? CrossCorrelationDetector::offset_corrected(
-                                               x.moments, offset_now() - x.offset_applied)
-                                         : x.phi;
+    if (offset_valid() && x.phi_usable && offset_known_at(0.5 * (x.q_in + x.q_out))) {
+        const double phi =
+            x.has_moments ? CrossCorrelationDetector::offset_corrected(
+                                x.moments, offset_now(0.5 * (x.q_in + x.q_out)) - x.offset_applied)
+                          : x.phi;
         phi_.add(phi, std::max(weight_, 1.0 / static_cast<double>(phi_.count() + 1)));
     }
     // The rest from steady samples only: in a transient the pipe's storage makes the two flows
@@ -71,8 +72,15 @@ void LeakFreeLearner::add(const LearnerInput& in, const SteadinessDetector& stea
         offset_drift_.interrupt();
         return;
     }
-    offset_.add(x.q_in - x.q_out,
-                std::max(weight_, 1.0 / static_cast<double>(offset_.count() + 1)));
+    {
+        // West's update of the covariance, on the means before this sample.
+        const double wo = std::max(weight_, 1.0 / static_cast<double>(offset_.count() + 1));
+        const double q = 0.5 * (x.q_in + x.q_out);
+        const double dq = q - offset_flow_.mean(), dd = (x.q_in - x.q_out) - offset_.mean();
+        offset_cov_ = offset_.count() == 0 ? 0.0 : (1.0 - wo) * (offset_cov_ + wo * dq * dd);
+        offset_.add(x.q_in - x.q_out, wo);
+        offset_flow_.add(q, wo);
+    }
     offset_drift_.add(x.t_s, x.q_in - x.q_out);
     const double q = 0.5 * (x.q_in + x.q_out);
     // The friction the law is learnt from: that of the steady-state equation, or f̂ when the
@@ -108,12 +116,48 @@ bool LeakFreeLearner::offset_valid() const {
            static_cast<double>(offset_.count()) * p_.sample_period_s >= p_.min_s;
 }
 
-double LeakFreeLearner::offset_now() const {
+double LeakFreeLearner::offset_now(double q) const {
     // The mean of every steady sample; the drifting filter gives only δ's uncertainty. Its
     // likeliest memory wanders on white noise (docs/algorithm.md, "Learning: the level's
     // drift"), and following its level whenever that memory was finite moved the 10 km line's
     // 1 % leaks by up to 127 m instead of 91 m (3 seeds) for no gain on the real recordings.
-    return offset_.mean();
+    // At another flow, along the learnt b.
+    return offset_.mean() + offset_slope(offset_std_now()).b * (q - offset_flow_.mean());
+}
+
+bool LeakFreeLearner::offset_known_at(double q) const {
+    // Φ describes the pipe with the offset known: not where b's uncertainty over the distance
+    // from the learnt flows is more than the mean's (a flow the meters have not been seen at).
+    const double sd = offset_std_now();
+    const double dq = q - offset_flow_.mean();
+    // (A meter pair without any noise has sd = 0: the floor is a part in 10⁹ of the flow.)
+    return offset_slope(sd).var * dq * dq <= std::max(sd * sd, 1e-18 * q * q);
+}
+
+double LeakFreeLearner::offset_std_now() const {
+    const double offset_s = static_cast<double>(offset_.count()) * p_.sample_period_s;
+    const double batches = offset_s / std::max(p_.level_batch_s, 1e-9);
+    double sd = offset_.stddev() / std::sqrt(std::max(1.0, batches));
+    if (offset_drift_.batches() >= 2)
+        sd = std::max(sd, std::sqrt(offset_drift_.variance(offset_drift_.last_time())));
+    return sd;
+}
+
+LeakFreeLearner::OffsetSlope LeakFreeLearner::offset_slope(double offset_std) const {
+    // A Bayesian line through the batches (docs/algorithm.md, "The meters' offset and the
+    // flow"): prior b ~ N(0, b_max²); n batches of variance R = n·σ_δ² each (σ_δ the
+    // uncertainty of their mean) with the flows' spread S_QQ = n·var(Q) and S_Qδ = n·cov:
+    // b = (S_Qδ/R)/(S_QQ/R + 1/b_max²), var(b) = 1/(S_QQ/R + 1/b_max²). At one flow b is the
+    // prior's 0 ± b_max; the exponential window holds about 2·T of data.
+    const double b_max = p_.offset_flow_slope_max;
+    if (!(b_max > 0.0)) return {};
+    const double span_s = std::min(static_cast<double>(offset_.count()) * p_.sample_period_s,
+                                   2.0 * p_.time_constant_s);
+    const double n = std::max(1.0, span_s / std::max(p_.level_batch_s, 1e-9));
+    const double r = std::max(n * offset_std * offset_std, 1e-300);
+    const double var_q = offset_flow_.stddev() * offset_flow_.stddev();
+    const double precision = n * var_q / r + 1.0 / (b_max * b_max);
+    return {(n * offset_cov_ / r) / precision, 1.0 / precision};
 }
 
 void LeakFreeLearner::flush_delay() {
@@ -125,6 +169,8 @@ void LeakFreeLearner::flush_delay() {
 void LeakFreeLearner::clear() {
     flush_delay();
     offset_.clear();
+    offset_flow_.clear();
+    offset_cov_ = 0.0;
     friction_.clear();
     flow_.clear();
     drop_.clear();
@@ -150,22 +196,23 @@ LearntState LeakFreeLearner::state() const {
     const bool have_level = level_.valid() || level_mean_.count() > 0;
     s.valid = learnt_ > 0 && s.seconds >= p_.min_s &&
               (p_.law == FrictionLaw::Kind::constant || have_level);
-    s.flow_offset = offset_.mean();
     // δ's uncertainty: the spread of (Qin − Qout) over the independent batches behind it.
     // Once there are batches, the drifting filter's level and variance (the meters' offset
     // wanders: real meters' by a few tenths of a per cent in minutes); before, the mean of the
     // steady samples with the spread of (Qin − Qout) over the independent batches behind it.
-    s.flow_offset = offset_now();
+    s.flow_offset = offset_.mean();
     const double offset_batches = offset_s / std::max(p_.level_batch_s, 1e-9);
-    s.flow_offset_std = offset_.stddev() / std::sqrt(std::max(1.0, offset_batches));
+    s.flow_offset_std = offset_std_now();
     s.offset_dof = std::max(1.0, offset_batches - 1.0);
     if (offset_drift_.batches() >= 2) {
         s.offset_dof = variance_dof(offset_drift_.batches());
-        s.flow_offset_std = std::max(s.flow_offset_std,
-                                     std::sqrt(offset_drift_.variance(offset_drift_.last_time())));
         s.flow_offset_drift = offset_drift_.drift();
         s.flow_offset_time_s = offset_drift_.last_time();
     }
+    s.flow_offset_flow = offset_flow_.mean();
+    const OffsetSlope b = offset_slope(s.flow_offset_std);
+    s.flow_offset_slope = b.b;
+    s.flow_offset_slope_var = b.var;
     s.friction = friction_.mean();
     s.friction_std = friction_.stddev();
     s.flow = recent_flow_.count() ? recent_flow_.mean() : flow_.mean();

@@ -407,6 +407,63 @@ TEST(LeakFreeLearner, TheOffsetsDriftingFilterIsFedAndCountsItsDegreesOfFreedom)
     EXPECT_GE(s.level_dof, 1.0);
 }
 
+TEST(LeakFreeLearner, TheOffsetFollowsTheFlowAlongALineThroughTwoOperatingPoints) {
+    // docs/algorithm.md, "The meters' offset and the flow": Qin − Qout = δ1 + b·(Q − Q1) with
+    // b = 0.1, 50 s at Q1 then 50 s at Q2 = Q1 + 3e-4, noise on the difference only (Q has
+    // none). At one flow b is its prior's, 0 ± b_max; through two, the line's.
+    core::LearnerParams lp{
+        .time_constant_s = 1000.0, .delay_s = 1.0, .sample_period_s = 0.1, .min_s = 1.0};
+    lp.level_batch_s = 1.0;
+    lp.offset_flow_slope_max = 0.2;
+    core::LeakFreeLearner l(lp);
+    SteadyFeed f;
+    std::mt19937_64 rng(7);
+    std::normal_distribution<double> noise(0.0, 1e-7);
+    const double q1 = 0.0046, q2 = 0.0049, b = 0.1, d1 = 1e-5;
+    const auto feed = [&](double q, int k) {
+        const double d = d1 + b * (q - q1) + noise(rng);
+        auto in = f.in(q + d / 2, q - d / 2, 5.0, 2.0, 0.02, -1e-11);
+        in.t_s = 0.1 * k;
+        l.add(in, f.det);
+    };
+    int k = 0;
+    for (; k < 500; ++k)
+        feed(q1, k);
+    core::LearntState s = l.state();
+    EXPECT_NEAR(s.flow_offset, d1, 1e-8);
+    EXPECT_DOUBLE_EQ(s.flow_offset_slope, 0.0);
+    EXPECT_NEAR(s.flow_offset_slope_var, 0.2 * 0.2, 1e-12);
+    // 3e-4 away: the mean's uncertainty and b_max·ΔQ = 6e-5 m³/s.
+    EXPECT_NEAR(s.offset_std_at(q1 + 3e-4), std::hypot(s.flow_offset_std, 6e-5), 1e-12);
+    for (; k < 1000; ++k)
+        feed(q2, k);
+    s = l.state();
+    // b from the line. δ's drifting filter takes the change at the step for a drift, so R,
+    // and with it var(b), is above the noise's alone: b's standard deviation is about 0.011,
+    // and the prior (0 ± 0.2) pulls b by var(b)/b_max² ≈ 0.3 %.
+    EXPECT_NEAR(s.flow_offset_slope, b, 0.001);
+    EXPECT_LT(s.flow_offset_slope_var, 2e-4);
+    EXPECT_GT(s.flow_offset_slope_var, 0.0);
+    EXPECT_NEAR(s.offset_at(q1), d1, 1e-7);  // 0.3 % of the 3e-5 m³/s between them
+    EXPECT_NEAR(s.offset_at(q2), d1 + b * (q2 - q1), 1e-7);
+}
+
+TEST(LeakFreeLearner, WithoutAPriorTheOffsetIsOneNumber) {
+    core::LearnerParams lp{
+        .time_constant_s = 1000.0, .delay_s = 1.0, .sample_period_s = 0.1, .min_s = 1.0};
+    core::LeakFreeLearner l(lp);  // offset_flow_slope_max = 0
+    SteadyFeed f;
+    for (int k = 0; k < 1000; ++k) {
+        const double q = k < 500 ? 0.0046 : 0.0049;
+        const double d = 1e-5 + 0.1 * (q - 0.0046);
+        l.add(f.in(q + d / 2, q - d / 2, 5.0, 2.0, 0.02, -1e-11), f.det);
+    }
+    const auto s = l.state();
+    EXPECT_EQ(s.flow_offset_slope, 0.0);
+    EXPECT_EQ(s.flow_offset_slope_var, 0.0);
+    EXPECT_EQ(s.offset_at(0.01), s.flow_offset);
+}
+
 /// The prototype's engine learning from a short start: a 10 s delay line, 2 s steadiness blocks
 /// (decided within it), 30 s of data before the offset and the threshold are learnt.
 core::EngineConfig quick_learning_engine(double time_constant_s) {
@@ -437,6 +494,37 @@ TEST(EngineLearning, AMeterOffsetIsLearntAndRaisesNoAlarm) {
     }
     EXPECT_NEAR(e.flow_offset_m3s, offset, 1e-9);
     EXPECT_NEAR(e.leak_flow_balance_m3s, 0.0, 1e-9);
+}
+
+// Meters whose difference moves with the flow (the real bench's: 12.6 % of a change of the
+// flow) at an operating-point change: the difference moves by about 1 % of the flow, as a 1 %
+// leak would. With b learnt (and its prior's uncertainty at a flow not yet seen widening the
+// threshold until then) no alarm; with δ one number, an alarm.
+core::Estimate through_a_step_with_bench_meters(double slope_max) {
+    auto cfg = quick_learning_engine(600.0);
+    cfg.learning_offset_flow_slope_max = slope_max;
+    core::Engine engine(cfg);
+    const double q1 = test::dw_flow(cfg.pipe, 0.019, 5.0, 2.0);
+    core::Estimate e;
+    for (int k = 0; k < 6000; ++k) {
+        const bool after = k >= 2000;  // 236 s: the learnt threshold is in use
+        const double h_in = after ? 5.5 : 5.0;
+        const double q = test::dw_flow(cfg.pipe, 0.019, h_in, 2.0);
+        const double d = 0.01 * q1 + 0.126 * (q - q1);
+        const double w = 1e-3 * q1 * std::sin(0.7 * k);
+        e = engine.step(
+            test::steady_sample(k * cfg.sample_period_s, q + d / 2 + w, q - d / 2 - w, h_in, 2.0));
+        if (e.events & core::event::alarm) return e;
+    }
+    return e;
+}
+
+TEST(EngineLearning, MetersWhoseDifferenceMovesWithTheFlowRaiseNoAlarmAtAnOperatingPointChange) {
+    const core::Estimate learnt = through_a_step_with_bench_meters(0.2);
+    EXPECT_EQ(learnt.state, core::EngineState::monitoring) << "alarm at " << learnt.t_s << " s";
+    const core::Estimate one_number = through_a_step_with_bench_meters(0.0);
+    EXPECT_EQ(one_number.state, core::EngineState::leak);
+    EXPECT_GT(one_number.t_s, 236.0);  // at the change, not before
 }
 
 // docs/algorithm.md, "The alarm threshold": Φ is learnt only once what (16)'s memory holds of the

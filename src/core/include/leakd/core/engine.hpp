@@ -58,7 +58,8 @@ class Engine {
     double friction_in_use() const { return frozen_ ? friction_frozen_ : friction_.value(); }
     /// The observer's first M − 1 sub-steps (`first_substeps`), or its last.
     void step_observer(double h_in, double h_out, bool first_substeps);
-    [[nodiscard]] double flow_offset() const;
+    /// The meters' learnt differential offset at flow q (0 until learnt).
+    [[nodiscard]] double flow_offset(double q) const;
     static std::uint64_t samples_for(double seconds, double period);
     /// D/(A·ν) from the measured temperature when there is one, else the configured ν.
     double reynolds_per_flow(const Sample& s);
@@ -93,6 +94,7 @@ class Engine {
     FrictionLaw law_;                      ///< after the alarm
     bool use_law_ = false;                 ///< the observer follows law_ per reach after the alarm
     double threshold_ = 0.0;               ///< a, adaptive or configured
+    double q_mean_ = 0.0;                  ///< (Qin + Qout)/2 of the last sample, filtered
 
     std::uint64_t startup_samples_, recovery_samples_, settle_samples_;
 

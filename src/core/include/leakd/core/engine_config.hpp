@@ -69,6 +69,9 @@ struct EngineConfig {
         60.0;                              ///< the recent operating point, for the law's shape
     double learning_correlation_s = 60.0;  ///< correlation time of f̂, for f̄'s uncertainty
     bool learn_flow_offset = true;         ///< remove the meters' differential offset
+    /// Prior standard deviation of dδ/dQ, how the meters' difference moves with the flow
+    /// (docs/algorithm.md, "The meters' offset and the flow"); 0: δ is one number.
+    double learning_offset_flow_slope_max = 0.2;
     LevelTrend learning_level_trend = LevelTrend::fit;  ///< a slope of the law's level
     /// a = min(floor, mean(Φ) − k·std(Φ)) once the learner has threshold_min_s of Φ: guideline
     /// 1 on line, never more sensitive than the floor. Before, a default that follows the

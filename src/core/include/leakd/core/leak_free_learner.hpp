@@ -1,7 +1,8 @@
 #pragma once
 // What the engine learns while MONITORING a leak-free pipe, as commercial systems do, and
 // freezes at the alarm together with the friction (docs/algorithm.md, "Learning"):
-//   - the differential offset between the two flow meters, δ = E[Qin − Qout];
+//   - the differential offset between the two flow meters, δ = E[Qin − Qout], and how it moves
+//     with the flow, δ(Q) = δ̄ + b·(Q − Q̄) (docs/algorithm.md, "The meters' offset and the flow");
 //   - the friction at the operating point, f̄ = E[f̂], and the flow there, Q̄, which anchor a
 //     friction law f(Q) that follows the flow after the alarm;
 //   - the level and spread of Φ, for a threshold that follows tuning guideline 1 on line.
@@ -10,6 +11,7 @@
 // some time after it starts, and the data of that time must not be learnt as leak-free.
 // Allocation-free after construction.
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -46,6 +48,9 @@ struct LearnerParams {
     double level_batch_s = 60.0;
     /// The level may drift along a slope (DriftingLevelFilter's trend models).
     bool level_trend = true;
+    /// The prior standard deviation of b = dδ/dQ, the change of the meters' difference per
+    /// change of the flow: two meters' span errors make b their difference. 0: δ is one number.
+    double offset_flow_slope_max = 0.0;
 };
 
 /// One sample as the learner sees it.
@@ -115,6 +120,20 @@ struct LearntState {
     double flow_offset_std = 0.0;       ///< standard uncertainty of δ at flow_offset_time_s...
     double flow_offset_drift = 0.0;     ///< ... and its variance's growth per second after it
     double flow_offset_time_s = 0.0;
+    /// δ(Q) = flow_offset + flow_offset_slope·(Q − flow_offset_flow), b's variance
+    /// flow_offset_slope_var (its prior's where the steady data span one flow).
+    double flow_offset_slope = 0.0;
+    double flow_offset_slope_var = 0.0;
+    double flow_offset_flow = 0.0;
+    [[nodiscard]] double offset_at(double q) const {
+        return flow_offset + flow_offset_slope * (q - flow_offset_flow);
+    }
+    /// δ's standard uncertainty at flow q: the mean's and b's over the distance from Q̄ (a
+    /// line's prediction).
+    [[nodiscard]] double offset_std_at(double q) const {
+        const double dq = q - flow_offset_flow;
+        return std::sqrt(flow_offset_std * flow_offset_std + flow_offset_slope_var * dq * dq);
+    }
     /// Degrees of freedom of the level's and the offset's variances: the independent batch
     /// changes they were estimated from, so that their 95 % quantile is Student's t
     /// (docs/algorithm.md, "The position").
@@ -152,10 +171,21 @@ class LeakFreeLearner {
     std::vector<LearnerInput> line_;
     std::size_t head_ = 0, filled_ = 0;
     [[nodiscard]] FrictionLaw shape() const;
-    /// δ as state() gives it.
-    [[nodiscard]] double offset_now() const;
+    /// δ as state() gives it, at flow q.
+    [[nodiscard]] double offset_now(double q) const;
+    /// b = dδ/dQ and its variance, from the steady samples' spread of Q (offset_flow_) and its
+    /// covariance with Qin − Qout, over the batches behind them.
+    struct OffsetSlope {
+        double b = 0.0, var = 0.0;
+    };
+    [[nodiscard]] OffsetSlope offset_slope(double offset_std) const;
+    [[nodiscard]] double offset_std_now() const;
+    /// Whether δ at flow q is known about as well as at the learnt flows.
+    [[nodiscard]] bool offset_known_at(double q) const;
 
     EwStat offset_, friction_, flow_, drop_, phi_;
+    EwStat offset_flow_;       ///< Q of the steady samples behind δ, same weights
+    double offset_cov_ = 0.0;  ///< their exponentially weighted covariance with Qin − Qout
     EwStat recent_friction_, recent_flow_;  ///< short window: the shape's operating point
     DriftingLevelFilter level_;             ///< f/shape(Re), drifting
     DriftingLevelFilter offset_drift_;      ///< Qin − Qout, drifting
