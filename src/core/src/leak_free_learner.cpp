@@ -58,11 +58,11 @@ void LeakFreeLearner::add(const LearnerInput& in, const SteadinessDetector& stea
     drop_.add(x.h_in - x.h_out, w);
     // Φ describes the leak-free pipe once the offset is known, with that offset: corrected
     // from the one it was computed with.
-    if (offset_valid() && x.phi_usable && offset_known_at(0.5 * (x.q_in + x.q_out))) {
-        const double phi =
-            x.has_moments ? CrossCorrelationDetector::offset_corrected(
-                                x.moments, offset_now(0.5 * (x.q_in + x.q_out)) - x.offset_applied)
-                          : x.phi;
+    const OffsetAtFlow at_x = offset_at_flow(0.5 * (x.q_in + x.q_out));
+    if (offset_valid() && x.phi_usable && at_x.known) {
+        const double phi = x.has_moments ? CrossCorrelationDetector::offset_corrected(
+                                               x.moments, at_x.value - x.offset_applied)
+                                         : x.phi;
         phi_.add(phi, std::max(weight_, 1.0 / static_cast<double>(phi_.count() + 1)));
     }
     // The rest from steady samples only: in a transient the pipe's storage makes the two flows
@@ -116,22 +116,19 @@ bool LeakFreeLearner::offset_valid() const {
            static_cast<double>(offset_.count()) * p_.sample_period_s >= p_.min_s;
 }
 
-double LeakFreeLearner::offset_now(double q) const {
+LeakFreeLearner::OffsetAtFlow LeakFreeLearner::offset_at_flow(double q) const {
     // The mean of every steady sample; the drifting filter gives only δ's uncertainty. Its
     // likeliest memory wanders on white noise (docs/algorithm.md, "Learning: the level's
     // drift"), and following its level whenever that memory was finite moved the 10 km line's
     // 1 % leaks by up to 127 m instead of 91 m (3 seeds) for no gain on the real recordings.
     // At another flow, along the learnt b.
-    return offset_.mean() + offset_slope(offset_std_now()).b * (q - offset_flow_.mean());
-}
-
-bool LeakFreeLearner::offset_known_at(double q) const {
+    const double sd = offset_std_now();
+    const OffsetSlope b = offset_slope(sd);
+    const double dq = q - offset_flow_.mean();
     // Φ describes the pipe with the offset known: not where b's uncertainty over the distance
     // from the learnt flows is more than the mean's (a flow the meters have not been seen at).
-    const double sd = offset_std_now();
-    const double dq = q - offset_flow_.mean();
     // (A meter pair without any noise has sd = 0: the floor is a part in 10⁹ of the flow.)
-    return offset_slope(sd).var * dq * dq <= std::max(sd * sd, 1e-18 * q * q);
+    return {offset_.mean() + b.b * dq, b.var * dq * dq <= std::max(sd * sd, 1e-18 * q * q)};
 }
 
 double LeakFreeLearner::offset_std_now() const {

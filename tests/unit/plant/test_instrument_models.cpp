@@ -3,6 +3,7 @@
 // and large noise levels, against hand-derived values.
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -29,6 +30,17 @@ double reading(const SensorSpec& spec, double value) {
     Instrument in(spec, common, Channel::h_in, {}, 1, 1e-3);
     in.start(value, 0.8);
     return in.measured();
+}
+
+/// validate() refuses c, naming `key` with a message containing `text`.
+void expect_refused(const PlantConfig& c, const std::string& key, const std::string& text) {
+    try {
+        validate(c);
+        FAIL() << "expected a PlantError";
+    } catch (const PlantError& e) {
+        EXPECT_EQ(e.key(), key);
+        EXPECT_NE(e.message().find(text), std::string::npos);
+    }
 }
 
 TEST(InstrumentQuantum, RoundsToTheNearestMultiple) {
@@ -259,25 +271,13 @@ TEST(InstrumentSpanError, ScalesTheValueBeforeTheBias) {
 TEST(InstrumentSpanError, BeyondHalfTheSpanIsRefused) {
     PlantConfig c = test::prototype_config();
     c.sensors.channels[1].gain_error = 0.6;
-    try {
-        validate(c);
-        FAIL() << "expected a PlantError";
-    } catch (const PlantError& e) {
-        EXPECT_EQ(e.key(), "plant.sensors.q_out.gain_error");
-        EXPECT_NE(e.message().find("-0.5 to 0.5"), std::string::npos);
-    }
+    expect_refused(c, "plant.sensors.q_out.gain_error", "-0.5 to 0.5");
 }
 
 TEST(InstrumentDamping, BothLagsAreRefused) {
     PlantConfig c = test::prototype_config();
     c.sensors.channels[2].time_constant_s = 0.03;  // rise_time_s is 0.06 already
-    try {
-        validate(c);
-        FAIL() << "expected a PlantError";
-    } catch (const PlantError& e) {
-        EXPECT_EQ(e.key(), "plant.sensors.h_in.time_constant_s");
-        EXPECT_NE(e.message().find("not both"), std::string::npos);
-    }
+    expect_refused(c, "plant.sensors.h_in.time_constant_s", "not both");
 }
 
 TEST(InstrumentNoise, TenTimesTheHeadsAndFiveTimesTheFlowsAreAccepted) {

@@ -171,8 +171,6 @@ class LeakFreeLearner {
     std::vector<LearnerInput> line_;
     std::size_t head_ = 0, filled_ = 0;
     [[nodiscard]] FrictionLaw shape() const;
-    /// δ as state() gives it, at flow q.
-    [[nodiscard]] double offset_now(double q) const;
     /// b = dδ/dQ and its variance, from the steady samples' spread of Q (offset_flow_) and its
     /// covariance with Qin − Qout, over the batches behind them.
     struct OffsetSlope {
@@ -180,8 +178,13 @@ class LeakFreeLearner {
     };
     [[nodiscard]] OffsetSlope offset_slope(double offset_std) const;
     [[nodiscard]] double offset_std_now() const;
-    /// Whether δ at flow q is known about as well as at the learnt flows.
-    [[nodiscard]] bool offset_known_at(double q) const;
+    /// δ as state() gives it at flow q, and whether it is known there about as well as at the
+    /// learnt flows.
+    struct OffsetAtFlow {
+        double value = 0.0;
+        bool known = true;
+    };
+    [[nodiscard]] OffsetAtFlow offset_at_flow(double q) const;
 
     EwStat offset_, friction_, flow_, drop_, phi_;
     EwStat offset_flow_;       ///< Q of the steady samples behind δ, same weights
