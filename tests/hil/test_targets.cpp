@@ -52,6 +52,31 @@ INSTANTIATE_TEST_SUITE_P(Plants, Targets,
                                          // experiment 1's (docs/accuracy.md §3)
                                          "config/scenarios/robustness/noise-x3-long.yaml"));
 
+// A leak that opens over ten minutes (docs/algorithm.md, "A step in the balance"): the
+// learner, 60 s behind the data, sees it grow for minutes before the alarm. Without the
+// balance guard it learnt the leak as the meters' offset and most 1 % leaks were never found
+// (docs/accuracy.md §3); with it every one is, and placed within the targets' distances
+// (0.44 m and 0.84 m worst for five seeds), the delays counted from the leak's first trickle.
+TEST(SlowLeak, ALeakOpeningOverTenMinutesIsFoundAndPlaced) {
+    const char* scenario = "config/scenarios/robustness/slow-leak.yaml";
+    const auto results = test::sweep(test::sim_config(), scenario, 3, {10.0, 42.0, 75.0}, "1%,2%");
+    for (const auto& g : test::groups(results)) {
+        SCOPED_TRACE(g.leak + " at " + std::to_string(g.position_m) + " m");
+        EXPECT_EQ(g.false_alarms(), 0);
+        EXPECT_EQ(g.detected(), static_cast<int>(g.runs.size()));
+        EXPECT_LE(g.mean_abs_error(), g.leak == "2%" ? 1.0 : 2.0);
+        EXPECT_EQ(g.covered(), g.isolated());
+    }
+    int found_unguarded = 0, cases = 0;
+    for (const auto& g :
+         test::groups(test::sweep(test::sim_config({"detector.learning.balance_guard_sigmas=0"}),
+                                  scenario, 3, {10.0, 42.0, 75.0}, "1%"))) {
+        found_unguarded += g.detected();
+        cases += static_cast<int>(g.runs.size());
+    }
+    EXPECT_LT(found_unguarded, cases) << "the guard made no difference";
+}
+
 TEST(LeakFreeDay, NoAlarmInADayOfOperatingPointChanges) {
     const common::Config config = test::sim_config();
     const sim::RunSummary s = test::run(config, "config/scenarios/leak-free-day.yaml", 1);
@@ -186,14 +211,14 @@ INSTANTIATE_TEST_SUITE_P(
                     false}));
 
 // Leaks imposed on the real bench's leak-free recordings (as scripts/accuracy-report's real
-// rows, with its five seeds): on runs 1 and 4 every 2 % and 1 % leak is found, with no false
-// alarm, and the interval covers the truth in five of six isolated cases or more (the report:
-// 27 of 30 and 29 of 30). On run 4 three of the fifteen 1 % leaks were found while Φ was learnt
-// from the tail of its meters' 5 % offset (docs/algorithm.md, "The alarm threshold"); on run 1
-// three were never found, and six only after 7–9 minutes, before the meters' difference was
-// learnt as a function of the flow (experiment 1's pump step moves it: "The meters' offset and
-// the flow"). Run 2 finds 27 of 30: one seed's 1 % leaks stay above a threshold widened by the
-// slope's uncertainty at the new flow, and is not here.
+// rows, with its five seeds): on each run every 2 % and 1 % leak is found, with no false alarm,
+// and the interval covers the truth in five of six isolated cases or more (the report: 27, 30
+// and 29 of 30). On run 4 three of the fifteen 1 % leaks were found while Φ was learnt from the
+// tail of its meters' 5 % offset (docs/algorithm.md, "The alarm threshold"); on run 1 three were
+// never found, and six only after 7–9 minutes, before the meters' difference was learnt as a
+// function of the flow (experiment 1's pump step moves it: "The meters' offset and the flow").
+// On run 2 one seed's 1 % leaks were never found before the balance guard: learnt 60 s after
+// their onset, they widened the threshold faster than their Φ grew ("A step in the balance").
 struct RealRecording {
     const char* recording;
     std::optional<double> to_s;
@@ -226,6 +251,7 @@ TEST_P(ImposedOnRealData, EveryLeakIsFoundAndTheIntervalCoversIt) {
 
 INSTANTIATE_TEST_SUITE_P(Bench, ImposedOnRealData,
                          testing::Values(RealRecording{"run1-1pump.csv", std::nullopt},
+                                         RealRecording{"run2-2pumps.csv", std::nullopt},
                                          RealRecording{"run4-4pumps.csv", 770.0}));
 
 }  // namespace

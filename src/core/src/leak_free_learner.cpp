@@ -22,13 +22,16 @@ LeakFreeLearner::LeakFreeLearner(const LearnerParams& p)
       weight_(1.0 - std::exp(-p.sample_period_s / std::max(p.time_constant_s, p.sample_period_s))),
       delay_samples_(static_cast<std::size_t>(std::ceil(p.delay_s / p.sample_period_s))),
       line_(delay_samples_ + 1),
+      guard_line_(delay_samples_ + 1),
       level_({p.level_batch_s, p.time_constant_s, p.level_trend}, p.sample_period_s),
       offset_drift_({p.level_batch_s, p.time_constant_s}, p.sample_period_s),
       recent_weight_(1.0 - std::exp(-p.sample_period_s /
                                     std::max(p.shape_time_constant_s, p.sample_period_s))),
       shape_(FrictionLaw::constant_f(1.0)),
       shape_after_(std::max<std::size_t>(
-          1, static_cast<std::size_t>(std::ceil(p.shape_time_constant_s / p.sample_period_s)))) {}
+          1, static_cast<std::size_t>(std::ceil(p.shape_time_constant_s / p.sample_period_s)))),
+      guard_weight_(1.0 -
+                    std::exp(-p.sample_period_s / std::max(p.guard_window_s, p.sample_period_s))) {}
 
 FrictionLaw LeakFreeLearner::shape() const {
     // An absolute shape (Swamee–Jain with the roughness through the recent operating point, or
@@ -43,12 +46,14 @@ FrictionLaw LeakFreeLearner::shape() const {
 }
 
 void LeakFreeLearner::add(const LearnerInput& in, const SteadinessDetector& steadiness) {
+    watch(in);
     line_[head_] = in;
     head_ = (head_ + 1) % line_.size();
     if (filled_ < line_.size()) ++filled_;
     if (filled_ < line_.size()) return;
     // The oldest entry is `delay_samples_` samples old: learn it.
     const LearnerInput& x = line_[head_];
+    const GuardMark& mark = guard_line_[head_];
     // Until one time constant of data is in, weigh samples equally (a plain mean), so that
     // the first samples do not dominate.
     const double w = std::max(weight_, 1.0 / static_cast<double>(learnt_ + 1));
@@ -59,6 +64,17 @@ void LeakFreeLearner::add(const LearnerInput& in, const SteadinessDetector& stea
     // Φ describes the leak-free pipe once the offset is known, with that offset: corrected
     // from the one it was computed with.
     const OffsetAtFlow at_x = offset_at_flow(0.5 * (x.q_in + x.q_out));
+    const bool steady = steadiness.steady(x.block);
+    // A steady sample the balance guard holds is not learnt at all; in a transient Φ is
+    // learnt as ever (the threshold must cover the transients' Φ).
+    if (mark.held && steady) {
+        level_.interrupt();
+        offset_drift_.interrupt();
+        return;
+    }
+    if (steady && mark.window_valid)
+        guard_spread_.add(mark.window,
+                          std::max(weight_, 1.0 / static_cast<double>(guard_spread_.count() + 1)));
     if (offset_valid() && x.phi_usable && at_x.known) {
         const double phi = x.has_moments ? CrossCorrelationDetector::offset_corrected(
                                                x.moments, at_x.value - x.offset_applied)
@@ -67,7 +83,7 @@ void LeakFreeLearner::add(const LearnerInput& in, const SteadinessDetector& stea
     }
     // The rest from steady samples only: in a transient the pipe's storage makes the two flows
     // differ, and the steady-state equation does not hold.
-    if (!steadiness.steady(x.block)) {
+    if (!steady) {
         level_.interrupt();
         offset_drift_.interrupt();
         return;
@@ -128,7 +144,62 @@ LeakFreeLearner::OffsetAtFlow LeakFreeLearner::offset_at_flow(double q) const {
     // Φ describes the pipe with the offset known: not where b's uncertainty over the distance
     // from the learnt flows is more than the mean's (a flow the meters have not been seen at).
     // (A meter pair without any noise has sd = 0: the floor is a part in 10⁹ of the flow.)
-    return {offset_.mean() + b.b * dq, b.var * dq * dq <= std::max(sd * sd, 1e-18 * q * q)};
+    return {offset_.mean() + b.b * dq, b.var * dq * dq <= std::max(sd * sd, 1e-18 * q * q),
+            b.var * dq * dq};
+}
+
+void LeakFreeLearner::watch(const LearnerInput& in) {
+    // docs/algorithm.md, "A step in the balance". A leak moves Qin − Qout by its flow within
+    // seconds. Learnt as leak-free once the delay has passed, it would move δ and widen the
+    // threshold's offset term and Φ's spread, so that a leak not found within the delay would
+    // not be found at all, nor would one that opens over minutes. The live samples are watched
+    // (the statistics lag them by the delay), so that the step's samples are marked before
+    // they reach the statistics.
+    GuardMark& mark = guard_line_[head_];
+    mark = {};
+    if (!(p_.guard_sigmas > 0.0) || !offset_valid()) return;
+    const OffsetAtFlow at = offset_at_flow(0.5 * (in.q_in + in.q_out));
+    const double r = (in.q_in - in.q_out) - at.value;
+    guard_mean_ = guard_n_ == 0 ? r : guard_mean_ + guard_weight_ * (r - guard_mean_);
+    ++guard_n_;
+    if (static_cast<double>(guard_n_) * p_.sample_period_s < p_.guard_window_s) {
+        mark.held = guard_on_;
+        return;
+    }
+    mark.window = guard_mean_;
+    mark.window_valid = true;
+    // Engaged once the spread has twenty windows behind it (about ten independent ones).
+    if (static_cast<double>(guard_spread_.count()) * p_.sample_period_s >=
+        std::max(p_.min_s, 20.0 * p_.guard_window_s)) {
+        // The window's leak-free spread, and b's uncertainty at this flow (a flow not yet
+        // seen is not a step); a noise-free balance still has its rounding.
+        const double q = 0.5 * (in.q_in + in.q_out);
+        const double sd =
+            std::max(std::sqrt(guard_spread_.stddev() * guard_spread_.stddev() + at.slope_var),
+                     1e-9 * std::abs(q));
+        // On beyond guard_sigmas, off within half of it: a step hovering about the limit
+        // does not slip in.
+        const double dev = std::abs(guard_mean_ - guard_spread_.mean());
+        const bool off = dev > (guard_on_ ? 0.5 : 1.0) * p_.guard_sigmas * sd;
+        if (!off) {
+            guard_on_ = guard_disarmed_ = false;
+        } else if (!guard_on_ && !guard_disarmed_) {
+            guard_on_ = true;
+            guard_since_s_ = in.t_s;
+            // The window crossed after the step began: its samples are held too.
+            const std::size_t back = std::min(
+                line_.size() - 1,
+                static_cast<std::size_t>(std::ceil(3.0 * p_.guard_window_s / p_.sample_period_s)));
+            for (std::size_t i = 1; i <= back; ++i)
+                guard_line_[(head_ + line_.size() - i) % line_.size()].held = true;
+        } else if (guard_on_ && in.t_s - guard_since_s_ > p_.guard_hold_s) {
+            // A step that raised no alarm for this long is the meters': learnt from here on,
+            // the spread grows with it until the balance is within it again.
+            guard_on_ = false;
+            guard_disarmed_ = true;
+        }
+    }
+    mark.held = guard_on_;
 }
 
 double LeakFreeLearner::offset_std_now() const {
@@ -159,6 +230,7 @@ LeakFreeLearner::OffsetSlope LeakFreeLearner::offset_slope(double offset_std) co
 
 void LeakFreeLearner::flush_delay() {
     head_ = filled_ = 0;
+    guard_n_ = 0;
     level_.interrupt();
     offset_drift_.interrupt();
 }
@@ -177,6 +249,8 @@ void LeakFreeLearner::clear() {
     level_.clear();
     offset_drift_.clear();
     level_mean_.clear();
+    guard_spread_.clear();
+    guard_on_ = guard_disarmed_ = false;
     shape_ = FrictionLaw::constant_f(1.0);
     shape_chosen_ = false;
     steady_samples_ = 0;
@@ -190,6 +264,7 @@ LearntState LeakFreeLearner::state() const {
     s.offset_valid = offset_valid();
     s.phi_seconds = static_cast<double>(phi_.count()) * p_.sample_period_s;
     s.phi_valid = phi_.count() > 0 && s.phi_seconds >= p_.min_s;
+    s.guarded = guard_on_;
     const bool have_level = level_.valid() || level_mean_.count() > 0;
     s.valid = learnt_ > 0 && s.seconds >= p_.min_s &&
               (p_.law == FrictionLaw::Kind::constant || have_level);

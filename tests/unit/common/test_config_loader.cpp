@@ -144,6 +144,25 @@ TEST(ConfigLoader, LevelTrendIsAChoiceWithFitByDefault) {
     EXPECT_THAT(e.what(), HasSubstr("'sideways' is not one of: off, widen, extrapolate, fit"));
 }
 
+TEST(ConfigLoader, TheBalanceGuardsKeysAndTheirRanges) {
+    const auto c = parse_config(
+        with_line("balance_guard_hold_s: 600\\.0", "balance_guard_hold_s: 90"), "test.yaml");
+    EXPECT_DOUBLE_EQ(c.engine.learning_guard_sigmas, 3.5);
+    EXPECT_DOUBLE_EQ(c.engine.learning_guard_window_s, 10.0);
+    EXPECT_DOUBLE_EQ(c.engine.learning_guard_hold_s, 90.0);
+    // Without the keys, the same guard (EngineConfig's defaults).
+    EXPECT_DOUBLE_EQ(parse_config(with_line("    balance_guard_sigmas: [^\n]*", ""), "test.yaml")
+                         .engine.learning_guard_sigmas,
+                     3.5);
+    auto e = error_of(with_line("balance_guard_sigmas: 3\\.5", "balance_guard_sigmas: -1"));
+    EXPECT_EQ(e.key(), "detector.learning.balance_guard_sigmas");
+    EXPECT_EQ(e.where().line,
+              line_of(with_line("balance_guard_sigmas: 3\\.5", "balance_guard_sigmas: -1"),
+                      "balance_guard_sigmas: -1"));
+    e = error_of(with_line("balance_guard_window_s: 10\\.0", "balance_guard_window_s: 0"));
+    EXPECT_EQ(e.key(), "detector.learning.balance_guard_window_s");
+}
+
 TEST(ConfigLoader, PositionsMustIncrease) {
     const auto e = error_of(with_line("\\{real_m: 32\\.45, equivalent_m: 42\\.0\\}",
                                       "{real_m: 12.0, equivalent_m: 42.0}"));

@@ -464,6 +464,50 @@ TEST(LeakFreeLearner, WithoutAPriorTheOffsetIsOneNumber) {
     EXPECT_EQ(s.offset_at(0.01), s.flow_offset);
 }
 
+/// docs/algorithm.md, "A step in the balance": 60 s of a steady balance with white noise on
+/// the difference, then a step of `step` m³/s for `after_s`; the learner's state then.
+core::LearntState after_a_balance_step(double guard_sigmas, double step, double after_s) {
+    core::LearnerParams lp{
+        .time_constant_s = 1000.0, .delay_s = 1.0, .sample_period_s = 0.1, .min_s = 1.0};
+    lp.guard_sigmas = guard_sigmas;
+    lp.guard_window_s = 1.0;
+    lp.guard_hold_s = 30.0;
+    core::LeakFreeLearner l(lp);
+    SteadyFeed f;
+    std::mt19937_64 rng(11);
+    std::normal_distribution<double> noise(0.0, 1e-7);
+    const double q = 0.0046, d0 = 1e-5;
+    const int n = static_cast<int>(std::lround((60.0 + after_s) / 0.1));
+    for (int k = 0; k < n; ++k) {
+        const double d = d0 + (k >= 600 ? step : 0.0) + noise(rng);
+        auto in = f.in(q + d / 2, q - d / 2, 5.0, 2.0, 0.02, -1e-11);
+        in.t_s = 0.1 * k;
+        l.add(in, f.det);
+    }
+    return l.state();
+}
+
+TEST(LeakFreeLearner, ABalanceStepIsHeldFromTheStatisticsUntilItsHoldEnds) {
+    // The 1 s window's leak-free spread is σ·√(α/(2 − α)) = 2.2e-8 m³/s (α = 1 − e^−0.1, σ =
+    // 1e-7): a step of 1e-6 is 45 of them. The steadiness detector calls the step a transient
+    // for its 10 s hold-off; without the guard the 14 s of it after that, in about 70 s of
+    // steady data, move δ by 2e-7; held, δ stays within the noise's 1e-7/√590.
+    const core::LearntState off = after_a_balance_step(0.0, 1e-6, 25.0);
+    EXPECT_FALSE(off.guarded);
+    EXPECT_GT(off.flow_offset, 1e-5 + 1e-7);
+    const core::LearntState held = after_a_balance_step(3.5, 1e-6, 25.0);
+    EXPECT_TRUE(held.guarded);
+    EXPECT_NEAR(held.flow_offset, 1e-5, 1e-8);
+    // After guard_hold_s (30 s) the step is the meters': learnt from there on.
+    const core::LearntState later = after_a_balance_step(3.5, 1e-6, 60.0);
+    EXPECT_FALSE(later.guarded);
+    EXPECT_GT(later.flow_offset, 1e-5 + 1e-7);
+    // A step within the noise (1.5 spreads) is learnt as ever.
+    const core::LearntState small = after_a_balance_step(3.5, 3.3e-8, 25.0);
+    EXPECT_FALSE(small.guarded);
+    EXPECT_NEAR(small.flow_offset, after_a_balance_step(0.0, 3.3e-8, 25.0).flow_offset, 1e-15);
+}
+
 /// The prototype's engine learning from a short start: a 10 s delay line, 2 s steadiness blocks
 /// (decided within it), 30 s of data before the offset and the threshold are learnt.
 core::EngineConfig quick_learning_engine(double time_constant_s) {

@@ -72,6 +72,10 @@ struct EngineConfig {
     /// Prior standard deviation of dδ/dQ, how the meters' difference moves with the flow
     /// (docs/algorithm.md, "The meters' offset and the flow"); 0: δ is one number.
     double learning_offset_flow_slope_max = 0.2;
+    /// The balance guard (docs/algorithm.md, "A step in the balance"): 0 sigmas, none.
+    double learning_guard_sigmas = 3.5;
+    double learning_guard_window_s = 10.0;
+    double learning_guard_hold_s = 600.0;
     LevelTrend learning_level_trend = LevelTrend::fit;  ///< a slope of the law's level
     /// a = min(floor, mean(Φ) − k·std(Φ)) once the learner has threshold_min_s of Φ: guideline
     /// 1 on line, never more sensitive than the floor. Before, a default that follows the

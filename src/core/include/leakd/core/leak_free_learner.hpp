@@ -51,6 +51,13 @@ struct LearnerParams {
     /// The prior standard deviation of b = dδ/dQ, the change of the meters' difference per
     /// change of the flow: two meters' span errors make b their difference. 0: δ is one number.
     double offset_flow_slope_max = 0.0;
+    /// The balance guard (docs/algorithm.md, "A step in the balance"): a steady sample whose
+    /// balance, averaged over guard_window_s, is off the learnt line by more than
+    /// guard_sigmas of that average's learnt leak-free spread is not learnt, nor is anything
+    /// after it until the balance is back, for at most guard_hold_s. 0 sigmas: no guard.
+    double guard_sigmas = 0.0;
+    double guard_window_s = 10.0;
+    double guard_hold_s = 600.0;
 };
 
 /// One sample as the learner sees it.
@@ -144,6 +151,9 @@ struct LearntState {
     double phi_std = 0.0;
     double seconds = 0.0;      ///< leak-free time behind the statistics
     double phi_seconds = 0.0;  ///< leak-free time behind Φ's statistics
+    /// The balance guard holds the learning: the balance has moved off the learnt line by more
+    /// than the leak-free data explain (LearnerParams::guard_sigmas).
+    bool guarded = false;
 };
 
 class LeakFreeLearner {
@@ -169,6 +179,13 @@ class LeakFreeLearner {
     double weight_;
     std::size_t delay_samples_;
     std::vector<LearnerInput> line_;
+    /// The balance guard's mark on each sample of the delay line: its window's value, and
+    /// whether it is held back from the statistics.
+    struct GuardMark {
+        double window = 0.0;
+        bool window_valid = false, held = false;
+    };
+    std::vector<GuardMark> guard_line_;
     std::size_t head_ = 0, filled_ = 0;
     [[nodiscard]] FrictionLaw shape() const;
     /// b = dδ/dQ and its variance, from the steady samples' spread of Q (offset_flow_) and its
@@ -183,8 +200,11 @@ class LeakFreeLearner {
     struct OffsetAtFlow {
         double value = 0.0;
         bool known = true;
+        double slope_var = 0.0;  ///< b's part of δ's variance at q: var(b)·(q − Q̄)²
     };
     [[nodiscard]] OffsetAtFlow offset_at_flow(double q) const;
+    /// The balance guard's look at a live sample: its mark in guard_line_.
+    void watch(const LearnerInput& in);
 
     EwStat offset_, friction_, flow_, drop_, phi_;
     EwStat offset_flow_;       ///< Q of the steady samples behind δ, same weights
@@ -199,6 +219,14 @@ class LeakFreeLearner {
     bool shape_chosen_ = false;
     std::size_t steady_samples_ = 0;
     std::size_t learnt_ = 0;
+    // The balance guard: the windowed residual of Qin − Qout from δ's line, its leak-free
+    // spread, and whether (and since when) it holds the learning.
+    double guard_weight_;
+    double guard_mean_ = 0.0;
+    std::size_t guard_n_ = 0;
+    EwStat guard_spread_;
+    bool guard_on_ = false, guard_disarmed_ = false;
+    double guard_since_s_ = 0.0;
 };
 
 }  // namespace leakd::core
