@@ -158,7 +158,8 @@ void LeakFreeLearner::watch(const LearnerInput& in) {
     GuardMark& mark = guard_line_[head_];
     mark = {};
     if (!(p_.guard_sigmas > 0.0) || !offset_valid()) return;
-    const OffsetAtFlow at = offset_at_flow(0.5 * (in.q_in + in.q_out));
+    const double q = 0.5 * (in.q_in + in.q_out);
+    const OffsetAtFlow at = offset_at_flow(q);
     const double r = (in.q_in - in.q_out) - at.value;
     guard_mean_ = guard_n_ == 0 ? r : guard_mean_ + guard_weight_ * (r - guard_mean_);
     ++guard_n_;
@@ -173,7 +174,6 @@ void LeakFreeLearner::watch(const LearnerInput& in) {
         std::max(p_.min_s, 20.0 * p_.guard_window_s)) {
         // The window's leak-free spread, and b's uncertainty at this flow (a flow not yet
         // seen is not a step); a noise-free balance still has its rounding.
-        const double q = 0.5 * (in.q_in + in.q_out);
         const double sd =
             std::max(std::sqrt(guard_spread_.stddev() * guard_spread_.stddev() + at.slope_var),
                      1e-9 * std::abs(q));

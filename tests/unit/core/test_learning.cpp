@@ -22,6 +22,11 @@ constexpr double D = 0.0635;
 const double A = 3.14159265358979323846 * D * D / 4;
 const double re_per_q = D / (A * 1e-6);
 
+/// A learner with a long memory behind a 1 s delay line, valid after 1 s of data, at 10 Hz.
+core::LearnerParams slow_learner_params() {
+    return {.time_constant_s = 1000.0, .delay_s = 1.0, .sample_period_s = 0.1, .min_s = 1.0};
+}
+
 /// A detector that has judged every block it saw steady (constant signals).
 struct SteadyFeed {
     core::SteadinessDetector det{{.sample_period_s = 0.1, .block_s = 0.5}};
@@ -384,8 +389,7 @@ TEST(LeakFreeLearner, TheOffsetsDriftingFilterIsFedAndCountsItsDegreesOfFreedom)
     // Batches of 1 s (10 samples) of steady data with Qin − Qout = 1e-6 plus noise: once the
     // offset's filter has batches, δ's variance and time are its own, and its degrees of
     // freedom are those of the lag-2 changes behind R, 2·(batches − 2)/3.
-    core::LearnerParams lp{
-        .time_constant_s = 1000.0, .delay_s = 1.0, .sample_period_s = 0.1, .min_s = 1.0};
+    core::LearnerParams lp = slow_learner_params();
     lp.level_batch_s = 1.0;
     core::LeakFreeLearner l(lp);
     SteadyFeed f;
@@ -411,8 +415,7 @@ TEST(LeakFreeLearner, TheOffsetFollowsTheFlowAlongALineThroughTwoOperatingPoints
     // docs/algorithm.md, "The meters' offset and the flow": Qin − Qout = δ1 + b·(Q − Q1) with
     // b = 0.1, 50 s at Q1 then 50 s at Q2 = Q1 + 3e-4, noise on the difference only (Q has
     // none). At one flow b is its prior's, 0 ± b_max; through two, the line's.
-    core::LearnerParams lp{
-        .time_constant_s = 1000.0, .delay_s = 1.0, .sample_period_s = 0.1, .min_s = 1.0};
+    core::LearnerParams lp = slow_learner_params();
     lp.level_batch_s = 1.0;
     lp.offset_flow_slope_max = 0.2;
     core::LeakFreeLearner l(lp);
@@ -449,9 +452,7 @@ TEST(LeakFreeLearner, TheOffsetFollowsTheFlowAlongALineThroughTwoOperatingPoints
 }
 
 TEST(LeakFreeLearner, WithoutAPriorTheOffsetIsOneNumber) {
-    core::LearnerParams lp{
-        .time_constant_s = 1000.0, .delay_s = 1.0, .sample_period_s = 0.1, .min_s = 1.0};
-    core::LeakFreeLearner l(lp);  // offset_flow_slope_max = 0
+    core::LeakFreeLearner l(slow_learner_params());  // offset_flow_slope_max = 0
     SteadyFeed f;
     for (int k = 0; k < 1000; ++k) {
         const double q = k < 500 ? 0.0046 : 0.0049;
@@ -467,8 +468,7 @@ TEST(LeakFreeLearner, WithoutAPriorTheOffsetIsOneNumber) {
 /// docs/algorithm.md, "A step in the balance": 60 s of a steady balance with white noise on
 /// the difference, then a step of `step` m³/s for `after_s`; the learner's state then.
 core::LearntState after_a_balance_step(double guard_sigmas, double step, double after_s) {
-    core::LearnerParams lp{
-        .time_constant_s = 1000.0, .delay_s = 1.0, .sample_period_s = 0.1, .min_s = 1.0};
+    core::LearnerParams lp = slow_learner_params();
     lp.guard_sigmas = guard_sigmas;
     lp.guard_window_s = 1.0;
     lp.guard_hold_s = 30.0;
