@@ -41,6 +41,7 @@ detector:
     correlation_s: 60.0       # correlation time of the learnt friction, for the uncertainty of its mean
     flow_offset: true         # learn and remove the meters' differential offset
     flow_offset_slope_max: 0.2 # prior std of d(offset)/dQ: two meters' span errors move their difference with the flow (the real bench: 0.126)
+    flow_offset_split: true   # after the alarm each meter carries half of that slope as the leak moves its flow
     balance_guard_sigmas: 3.5 # a step of the balance beyond 3.5 std of its 10 s mean is held from the learning (a leak not yet found)
     balance_guard_window_s: 10.0
     balance_guard_hold_s: 600.0 # ... for at most this long: then it is the meters'

@@ -77,6 +77,29 @@ TEST(SlowLeak, ALeakOpeningOverTenMinutesIsFoundAndPlaced) {
     EXPECT_LT(found_unguarded, cases) << "the guard made no difference";
 }
 
+// What the operator sees of it: the estimates say the learning is held (status
+// `detector.learning_held`, the journal's line) from within the leak's opening until the alarm,
+// never after it, and never without the guard.
+TEST(SlowLeak, TheHeldLearningIsReportedUntilTheAlarm) {
+    const char* scenario = "config/scenarios/robustness/slow-leak.yaml";  // opens from 600 s
+    double first_held = -1.0;
+    bool held_outside_monitoring = false;
+    const sim::RunSummary s =
+        test::run(test::sim_config(), scenario, 1, [&](const core::Estimate& e) {
+            if (e.learning_held && first_held < 0.0) first_held = e.t_s;
+            if (e.learning_held && e.state != core::EngineState::monitoring)
+                held_outside_monitoring = true;
+        });
+    ASSERT_FALSE(s.alarm_times_s.empty());
+    EXPECT_GT(first_held, 600.0);
+    EXPECT_LT(first_held, s.alarm_times_s.front());
+    EXPECT_FALSE(held_outside_monitoring);
+    bool ever = false;
+    (void)test::run(test::sim_config({"detector.learning.balance_guard_sigmas=0"}), scenario, 1,
+                    [&](const core::Estimate& e) { ever = ever || e.learning_held; });
+    EXPECT_FALSE(ever);
+}
+
 TEST(LeakFreeDay, NoAlarmInADayOfOperatingPointChanges) {
     const common::Config config = test::sim_config();
     const sim::RunSummary s = test::run(config, "config/scenarios/leak-free-day.yaml", 1);
@@ -99,9 +122,10 @@ TEST(LeakFreeDay, NoAlarmWithThreeTimesTheNoise) {
         << "first false alarm at " << s.alarm_times_s.front() << " s";
 }
 
-// Issue 12 in reduced form (3 seeds; scripts/accuracy-report --part instruments has 5): one
-// detector configuration on real instruments. The variants where the targets hold: 2 % leaks
-// within 1.0 m and 30 s, 1 % within 2.0 m and 60 s, every leak found, no false alarm.
+// Issue 12 as scripts/accuracy-report --part instruments runs it (5 seeds; the leak-free 6 h
+// runs reduced to one seed): one detector configuration on real instruments. The variants where the
+// targets hold: 2 % leaks within 1.0 m and 30 s, 1 % within 2.0 m and 60 s, every leak found, no
+// false alarm.
 struct Instruments {
     const char* scenario;
     bool temperatures;     ///< the inlet and outlet temperatures measured (daq.inputs.t_in, t_out)
@@ -123,7 +147,7 @@ TEST_P(RealInstruments, TwoAndOnePercentLeaksAtThreePositions) {
     const auto& p = GetParam();
     const common::Config config =
         test::sim_config(p.temperatures ? temperature_inputs : std::vector<std::string>{});
-    const auto results = test::sweep(config, p.scenario, 3, {10.0, 42.0, 75.0}, "1%,2%");
+    const auto results = test::sweep(config, p.scenario, 5, {10.0, 42.0, 75.0}, "1%,2%");
     int covered = 0, isolated = 0;
     for (const auto& g : test::groups(results)) {
         SCOPED_TRACE(g.leak + " at " + std::to_string(g.position_m) + " m");
@@ -139,39 +163,44 @@ TEST_P(RealInstruments, TwoAndOnePercentLeaksAtThreePositions) {
         covered += g.covered();
         isolated += g.isolated();
     }
-    // The report's five seeds (30 cases) must reach 90 %; of these eighteen, one in six may
-    // miss by chance (15 of 18 is still 90 % likely at a true 90 %).
+    // The report's target: 90 % of the 30 cases.
     if (p.coverage) {
-        EXPECT_GE(6 * covered, 5 * isolated) << covered << "/" << isolated;
+        EXPECT_GE(10 * covered, 9 * isolated) << covered << "/" << isolated;
     }
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Plants, RealInstruments,
-    testing::Values(Instruments{"config/scenarios/instruments/head-noise-0.02.yaml", false, true},
-                    Instruments{"config/scenarios/instruments/quantised.yaml", false, true},
-                    Instruments{"config/scenarios/instruments/held.yaml", false, true},
-                    Instruments{"config/scenarios/instruments/damped-meters.yaml", false, true},
-                    Instruments{"config/scenarios/instruments/warming.yaml", true, true},
-                    // Without the temperatures the level's slope after the alarm is fitted
-                    // (docs/algorithm.md, "The level's slope after the alarm"): 0.64 m and
-                    // 1.37 m worst for these three seeds.
-                    Instruments{"config/scenarios/instruments/warming.yaml", false, true},
-                    // Not within the position targets (1.2 m for 2 % leaks: docs/accuracy.md
-                    // §5), but its interval must say so.
-                    Instruments{"config/scenarios/instruments/combined.yaml", false, true, false},
-                    // All of them with the temperatures measured: the targets hold (0.94 m and
-                    // 1.78 m worst for these three seeds).
-                    Instruments{"config/scenarios/instruments/combined.yaml", true, true},
-                    // An outlet meter calibrated 3 % high: the meters' difference moves with the
-                    // flow, and its slope is learnt (docs/algorithm.md, "The meters' offset and
-                    // the flow").
-                    Instruments{"config/scenarios/instruments/meter-span-error.yaml", false, true},
-                    // Meters like the real bench's (their difference moves by 12.6 % of a change
-                    // of the flow): every leak found, no false alarm at the operating-point
-                    // change, the interval wide (2.5 m worst for 2 % leaks, docs/accuracy.md §5).
-                    Instruments{"config/scenarios/instruments/bench-like-meters.yaml", false, true,
-                                false}));
+    testing::Values(
+        Instruments{"config/scenarios/instruments/head-noise-0.02.yaml", false, true},
+        Instruments{"config/scenarios/instruments/quantised.yaml", false, true},
+        Instruments{"config/scenarios/instruments/held.yaml", false, true},
+        Instruments{"config/scenarios/instruments/damped-meters.yaml", false, true},
+        Instruments{"config/scenarios/instruments/warming.yaml", true, true},
+        // Without the temperatures the level's slope after the alarm is fitted
+        // (docs/algorithm.md, "The level's slope after the alarm"): 0.64 m and
+        // 1.25 m worst.
+        Instruments{"config/scenarios/instruments/warming.yaml", false, true},
+        // Not within the position targets (1.23 m for 2 % leaks: docs/accuracy.md
+        // §5), but its interval must say so.
+        Instruments{"config/scenarios/instruments/combined.yaml", false, true, false},
+        // All of them with the temperatures measured: the targets hold (0.88 m and
+        // 1.77 m worst).
+        Instruments{"config/scenarios/instruments/combined.yaml", true, true},
+        // An outlet meter calibrated 3 % high: the meters' difference moves with the
+        // flow, and its slope is learnt (docs/algorithm.md, "The meters' offset and
+        // the flow").
+        Instruments{"config/scenarios/instruments/meter-span-error.yaml", false, true},
+        // Meters like the real bench's (their difference moves by 12.6 % of a change
+        // of the flow): every leak found, no false alarm at the operating-point
+        // change, the interval wide (1.57 m and 3.21 m worst, docs/accuracy.md §5).
+        Instruments{"config/scenarios/instruments/bench-like-meters.yaml", false, true, false},
+        // The same difference shared by the two meters: the leak's change of each
+        // flow is misread by half of δ's slope, which the isolation takes off
+        // (docs/algorithm.md, "The meters' offset and the flow"); with δ frozen at
+        // the flow before the leak, 2.96 m and 3.20 m worst and 25 of 30
+        // covered.
+        Instruments{"config/scenarios/instruments/meter-spans-both.yaml", false, true}));
 
 class LeakFreeInstruments : public testing::TestWithParam<Instruments> {};
 
@@ -208,12 +237,14 @@ INSTANTIATE_TEST_SUITE_P(
         Instruments{"config/scenarios/instruments/meter-span-error-leak-free-6h.yaml", false,
                     false},
         Instruments{"config/scenarios/instruments/bench-like-meters-leak-free-6h.yaml", false,
+                    false},
+        Instruments{"config/scenarios/instruments/meter-spans-both-leak-free-6h.yaml", false,
                     false}));
 
 // Leaks imposed on the real bench's leak-free recordings (as scripts/accuracy-report's real
 // rows, with its five seeds): on each run every 2 % and 1 % leak is found, with no false alarm,
-// and the interval covers the truth in five of six isolated cases or more (the report: 27, 30
-// and 29 of 30). On run 4 three of the fifteen 1 % leaks were found while Φ was learnt from the
+// and the interval covers the truth in five of six isolated cases or more (the report: 28, 30
+// and 30 of 30). On run 4 three of the fifteen 1 % leaks were found while Φ was learnt from the
 // tail of its meters' 5 % offset (docs/algorithm.md, "The alarm threshold"); on run 1 three were
 // never found, and six only after 7–9 minutes, before the meters' difference was learnt as a
 // function of the flow (experiment 1's pump step moves it: "The meters' offset and the flow").

@@ -116,6 +116,7 @@ void load_detector_section(YamlMap d, core::EngineConfig& e) {
         e.learn_flow_offset = l->boolean("flow_offset", e.learn_flow_offset);
         e.learning_offset_flow_slope_max = l->number(
             "flow_offset_slope_max", e.learning_offset_flow_slope_max, Range::closed(0.0, 1.0));
+        e.learning_offset_split = l->boolean("flow_offset_split", e.learning_offset_split);
         e.learning_guard_sigmas =
             l->number("balance_guard_sigmas", e.learning_guard_sigmas, Range::non_negative());
         e.learning_guard_window_s =

@@ -45,6 +45,7 @@ Engine::Engine(const EngineConfig& config)
           {config.pipe.length_m,
            1.0 / (2.0 * config.pipe.gravity_ms2 * pipe_.diameter_m * pipe_.area_m2 * pipe_.area_m2),
            config.sample_period_s, config.steady_batch_s}),
+      steady_unsplit_(steady_),
       rpf_(pipe_.diameter_m / (pipe_.area_m2 * pipe_.kinematic_viscosity_m2s)),
       threshold_(config.threshold),
       startup_samples_(samples_for(config.startup_s, config.sample_period_s)),
@@ -126,7 +127,7 @@ Estimate Engine::step(const Sample& s) {
             learner_.flush_delay();  // no leak-free statistics bridge a fault
             recent_count_ = 0;       // nor do the values before it
             steadiness_.interrupt();
-            steady_.interrupt();
+            each_isolator([](SteadyStateIsolator& i) { i.interrupt(); });
         }
         fault_mask_ = mask;
         e.q_in_m3s = s.q_in_m3s;
@@ -257,7 +258,9 @@ Estimate Engine::step(const Sample& s) {
             case EngineState::leak:
             case EngineState::isolated:
                 if (config_.isolation_method == IsolationMethod::steady_state && steady_.active()) {
-                    if (use_law_ && have_temperature_) steady_.set_reynolds_per_flow(rpf);
+                    if (use_law_ && have_temperature_)
+                        each_isolator(
+                            [&](SteadyStateIsolator& i) { i.set_reynolds_per_flow(rpf); });
                     // The level's uncertainty grows after its data as its models predict;
                     // held (widen) it includes the slope's bias, extrapolated it follows the
                     // slope.
@@ -272,23 +275,32 @@ Estimate Engine::step(const Sample& s) {
                                        : fitted ? std::max(lf.c0, lf.variance(dt) - lf.c2 * dt * dt)
                                                 : lf.frozen_variance(dt);
                     if (learnt_.valid && learnt_.level > 0.0 && std::isfinite(var)) {
-                        steady_.set_law_uncertainty(std::sqrt(var) / learnt_.level);
-                        if (extrapolate) steady_.set_level_factor(lf.mean(dt) / learnt_.level);
+                        each_isolator([&](SteadyStateIsolator& i) {
+                            i.set_law_uncertainty(std::sqrt(var) / learnt_.level);
+                            if (extrapolate) i.set_level_factor(lf.mean(dt) / learnt_.level);
+                        });
                     }
                     // A quantised head's bias, once in the learnt level and once after the
                     // leak (different operating points: independent), for each head.
-                    steady_.set_head_bias(std::hypot(head_resolution_[0].mean_bias(),
-                                                     head_resolution_[1].mean_bias()));
+                    const double head_bias = std::hypot(head_resolution_[0].mean_bias(),
+                                                        head_resolution_[1].mean_bias());
+                    each_isolator([&](SteadyStateIsolator& i) { i.set_head_bias(head_bias); });
                     if (learnt_.valid && config_.learn_flow_offset) {
                         const double sd = learnt_.offset_std_at(learnt_.flow);
-                        steady_.set_offset_uncertainty(std::sqrt(
+                        const double offset_sd = std::sqrt(
                             sd * sd + learnt_.flow_offset_drift *
-                                          std::max(0.0, s.t_s - learnt_.flow_offset_time_s)));
+                                          std::max(0.0, s.t_s - learnt_.flow_offset_time_s));
+                        each_isolator(
+                            [&](SteadyStateIsolator& i) { i.set_offset_uncertainty(offset_sd); });
                     }
                     if (deciding && k_ > isolate_from_ && !bridged)
-                        steady_.add(q_in, q_out, h_in, h_out, block, s.t_s);
+                        each_isolator([&](SteadyStateIsolator& i) {
+                            i.add(q_in, q_out, h_in, h_out, block, s.t_s);
+                        });
                     if (decided)
-                        steady_.decide(steadiness_.decided_block(), steadiness_.decided_steady());
+                        each_isolator([&](SteadyStateIsolator& i) {
+                            i.decide(steadiness_.decided_block(), steadiness_.decided_steady());
+                        });
                 }
                 if (deciding && k_ > isolate_from_ && !bridged) {
                     double z = 0.0;
@@ -338,12 +350,13 @@ Estimate Engine::step(const Sample& s) {
         const LearntState l = learnt();
         e.flow_offset_m3s = flow_offset(q_mean_);
         if (l.valid) e.phi_std = l.phi_std;
+        e.learning_held = state_ == EngineState::monitoring && l.guarded;
     }
     if (positions_.size() > 0) {
         // The steady-state estimate is a least-squares mean of its own, with its confidence
         // interval; the window gives the spread of the running estimate of the other methods.
         if (config_.isolation_method == IsolationMethod::steady_state) {
-            place(e, steady_.position(), steady_.ci95());
+            place(e, steady_.position(), steady_ci95());
             if (std::isfinite(e.position_m)) e.position_m = e.position_mean_m;
         } else {
             e.position_mean_m = positions_.mean();
@@ -387,18 +400,35 @@ void Engine::raise_alarm(double t_s) {
         const double rel = learnt ? learnt_.law_relative_std : 0.0;
         const double offset_std =
             learnt && config_.learn_flow_offset ? learnt_.offset_std_at(learnt_.flow) : 0.0;
-        steady_.start(use_law_ ? law_ : FrictionLaw::constant_f(friction_frozen_),
-                      flow_offset(q_mean_), rel, offset_std);
-        if (learnt) steady_.set_uncertainty_dof(learnt_.level_dof, learnt_.offset_dof);
+        // δ's slope in the flow moves the meters' errors as the leak moves their flows. b is
+        // shrunk by the variance of the slopes the data show beyond their noise (an empirical
+        // Bayes prior, b² − var(b) at least 0): at one flow b is noise about its prior's 0, and
+        // split it moved the 10 km line's positions by 1 % of its length.
+        const bool split = learnt && config_.learn_flow_offset && config_.learning_offset_split &&
+                           learnt_.offset_valid && std::isfinite(learnt_.flow_offset_slope);
+        const double b = learnt_.flow_offset_slope;
+        const double b_var = std::max(0.0, learnt_.flow_offset_slope_var);
+        const double shrink = split && b * b > b_var ? 1.0 - b_var / (b * b) : 0.0;
+        split_b_ = shrink * b;
+        split_b_std_ = std::sqrt(shrink * b_var);
+        const FrictionLaw law = use_law_ ? law_ : FrictionLaw::constant_f(friction_frozen_);
+        const double offset = flow_offset(q_mean_);
+        each_isolator([&](SteadyStateIsolator& i) {
+            i.start(law, offset, rel, offset_std);
+            if (learnt) i.set_uncertainty_dof(learnt_.level_dof, learnt_.offset_dof);
+        });
+        steady_.set_offset_slope(split_b_, learnt_.flow);
         const LevelForecast& lf = learnt_.level_forecast;
         // The slope after the alarm is fitted; the learnt one is its prior, with its variance
         // and its square (a slope from minutes of data is not told from none: docs/algorithm.md,
         // "The level's slope after the alarm"). The interval also reaches the fit with the
         // slopes a line through the leak-free batches cannot exclude (A5).
         if (learnt && config_.learning_level_trend == LevelTrend::fit && learnt_.level > 0.0)
-            steady_.set_slope_prior(learnt_.level_time_s, lf.slope / learnt_.level,
-                                    (lf.c2 + lf.slope * lf.slope) / (learnt_.level * learnt_.level),
-                                    lf.slope_resolution / (learnt_.level * learnt_.level));
+            each_isolator([&](SteadyStateIsolator& i) {
+                i.set_slope_prior(learnt_.level_time_s, lf.slope / learnt_.level,
+                                  (lf.c2 + lf.slope * lf.slope) / (learnt_.level * learnt_.level),
+                                  lf.slope_resolution / (learnt_.level * learnt_.level));
+            });
     }
     state_ = EngineState::leak;
     isolate_from_ = k_ + settle_samples_;
@@ -484,6 +514,20 @@ void Engine::step_observer(double h_in, double h_out, bool first_substeps) {
     }
 }
 
+double Engine::steady_ci95() const {
+    const double half = steady_.ci95();
+    if (split_b_ == 0.0 || !(split_b_std_ > 0.0)) return half;
+    // The position is linear in b to first order (docs/algorithm.md, "The meters' offset and
+    // the flow"): dz/db from the two isolations, and b's standard uncertainty through it,
+    // independent of the rest of the interval.
+    const double z = steady_.position(), z0 = steady_unsplit_.position();
+    if (!std::isfinite(half) || !std::isfinite(z) || !std::isfinite(z0)) return half;
+    const double b_part = 1.96 * std::abs((z - z0) / split_b_) * split_b_std_;
+    const double length = config_.pipe.length_m;
+    return std::min(std::hypot(half, b_part),
+                    std::max({std::abs(z), std::abs(length - z), length}));
+}
+
 double Engine::flow_offset(double q) const {
     if (!config_.learning || !config_.learn_flow_offset) return 0.0;
     const LearntState l = learnt();
@@ -520,6 +564,8 @@ bool Engine::rearm() {
     freezer_.clear();
     detector_.reset();
     steady_.stop();
+    steady_unsplit_.stop();
+    split_b_ = split_b_std_ = 0.0;
     use_law_ = false;
     threshold_ = config_.threshold;
     learner_.flush_delay();

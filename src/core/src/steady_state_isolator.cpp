@@ -42,6 +42,7 @@ void SteadyStateIsolator::start(const FrictionLaw& law, double flow_offset_m3s,
     fit_ = {};
     n_rows_ = 0;
     inflation_ = inflation_wide_ = 1.0;
+    span_ = span_flow_ = 0.0;
 }
 
 SteadyStateIsolator::Sums SteadyStateIsolator::sums() const {
@@ -70,9 +71,12 @@ void SteadyStateIsolator::add(double q_in, double q_out, double h_in, double h_o
     if (!active_) return;
     Block& b = pending_[block % pending_.size()];
     if (b.id != block) b = {.id = block};
-    // The differential offset belongs to neither meter in particular: split it evenly.
-    const double qi = q_in - 0.5 * offset_;
-    const double qo = q_out + 0.5 * offset_;
+    // The differential offset belongs to neither meter in particular: split it evenly, and so
+    // its slope in the flow. Each meter's error moves by b/2 of its reading's change from its
+    // leak-free reading at Q̄ (Q̄ ± δ/2): taken from Q̄ itself, both flows would shift by b·δ/4
+    // at no leak, which the learnt level does not hold (2 m on the bench-like meters).
+    const double qi = q_in - 0.5 * offset_ - 0.5 * span_ * (q_in - span_flow_ - 0.5 * offset_);
+    const double qo = q_out + 0.5 * offset_ + 0.5 * span_ * (q_out - span_flow_ + 0.5 * offset_);
     const double k = p_.k_s2_m5 * level_factor_;
     const double f_in = k * law_(qi) * qi * std::abs(qi);
     const double f_out = k * law_(qo) * qo * std::abs(qo);

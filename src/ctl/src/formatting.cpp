@@ -100,6 +100,8 @@ std::string status_table(const json& s) {
     out += row("detector", f("phi = %s (alarm below %s), friction %s%s", g(num(det, "phi")).c_str(),
                              g(num(det, "threshold")).c_str(),
                              g(num(det, "friction"), "%.5f").c_str(), frozen ? " (frozen)" : ""));
+    if (det.value("learning_held", false))
+        out += row("learning", "held: the meters' balance stepped beyond its learnt noise");
     const json& iso = s.value("isolation", json());
     if (iso.is_object() && iso.value("position_outside", false)) {
         out += row("isolation",

@@ -7,7 +7,9 @@
 namespace leakd::daemon {
 
 JournalSink::JournalSink(const common::Config& config, std::vector<std::string> valves)
-    : pipe_length_m_(config.engine.pipe.length_m), valves_(std::move(valves)) {}
+    : pipe_length_m_(config.engine.pipe.length_m),
+      guard_hold_s_(config.engine.learning_guard_hold_s),
+      valves_(std::move(valves)) {}
 
 std::string JournalSink::daq_error_text(const Snapshot& s) {
     return std::string(s.daq_error_message());
@@ -39,6 +41,17 @@ void JournalSink::on_snapshot(const Snapshot& s) {
         else
             spdlog::error("outputs to their safe values: {}{}", safe_reason_name(s.safe_reason),
                           s.daq_error ? " (" + daq_error_text(s) + ")" : std::string());
+    }
+    // The balance guard (docs/algorithm.md, "A step in the balance"): an operator should know
+    // that the learning waits, and why; released by the alarm, the alarm's line says it all.
+    if (have_previous_ && est.learning_held != previous_.estimate.learning_held) {
+        if (est.learning_held)
+            spdlog::warn(
+                "leak-free learning held at t = {:.1f} s: the meters' balance Qin - Qout stepped "
+                "beyond its learnt noise (a slow leak, or a meter's step); held for up to {:.0f} s",
+                est.t_s, guard_hold_s_);
+        else if (est.state == core::EngineState::monitoring)
+            spdlog::info("leak-free learning resumed at t = {:.1f} s", est.t_s);
     }
     if (have_previous_ && est.state != previous_.estimate.state)
         spdlog::info("state {} -> {}", core::state_name(previous_.estimate.state),

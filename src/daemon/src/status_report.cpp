@@ -73,7 +73,8 @@ json status_report(const StatusSources& s, bool with_histograms) {
                      {"friction", number(e.friction)},
                      {"friction_in", number(e.friction_in)},
                      {"friction_out", number(e.friction_out)},
-                     {"friction_frozen", number(e.friction_frozen)}};
+                     {"friction_frozen", number(e.friction_frozen)},
+                     {"learning_held", e.learning_held}};
     if (std::isfinite(e.alarm_t_s)) {
         r["alarm"] = {{"alarm_t_s", e.alarm_t_s},
                       {"phi", number(e.phi_at_alarm)},

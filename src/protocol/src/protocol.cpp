@@ -289,6 +289,7 @@ json estimate_event(const core::Estimate& e) {
             {"position_ci95_m", number(e.position_ci95_m)},
             {"position_outside", e.position_outside},
             {"leak_flow_m3s", number(e.leak_flow_m3s)},
+            {"learning_held", e.learning_held},
             {"acknowledged", e.acknowledged},
             {"fault_mask", e.fault_mask},
             {"status", status}};

@@ -163,6 +163,20 @@ TEST(ConfigLoader, TheBalanceGuardsKeysAndTheirRanges) {
     EXPECT_EQ(e.key(), "detector.learning.balance_guard_window_s");
 }
 
+TEST(ConfigLoader, TheOffsetsSplitAfterTheAlarmIsOnByDefault) {
+    EXPECT_TRUE(parse_config(prototype_text(), "test.yaml").engine.learning_offset_split);
+    EXPECT_TRUE(parse_config(with_line("    flow_offset_split: [^\n]*", ""), "test.yaml")
+                    .engine.learning_offset_split);
+    EXPECT_FALSE(
+        parse_config(with_line("flow_offset_split: true", "flow_offset_split: false"), "test.yaml")
+            .engine.learning_offset_split);
+    const auto e = error_of(with_line("flow_offset_split: true", "flow_offset_split: half"));
+    EXPECT_EQ(e.key(), "detector.learning.flow_offset_split");
+    EXPECT_EQ(e.where().line,
+              line_of(with_line("flow_offset_split: true", "flow_offset_split: half"),
+                      "flow_offset_split: half"));
+}
+
 TEST(ConfigLoader, PositionsMustIncrease) {
     const auto e = error_of(with_line("\\{real_m: 32\\.45, equivalent_m: 42\\.0\\}",
                                       "{real_m: 12.0, equivalent_m: 42.0}"));

@@ -417,7 +417,7 @@ TEST(ScenarioInstruments, EveryInstrumentsScenarioLoads) {
         EXPECT_NO_THROW((void)load_scenario(f.path().string(), sim_config())) << f.path();
         ++n;
     }
-    EXPECT_EQ(n, 20);  // ten instrument cases, each as a leak template and leak-free for 6 h
+    EXPECT_EQ(n, 22);  // eleven instrument cases, each as a leak template and leak-free for 6 h
 }
 
 TEST(ScenarioInstruments, TheMeterScenariosGiveTheOutletMeterItsSpanError) {

@@ -130,12 +130,18 @@ struct Isolation {
     }
 };
 
-TEST(SteadyStateIsolator, ExactOnTheSteadyStateOfAFlowDependentLaw) {
+/// The prototype's pipe's law: Swamee–Jain with 0.044 mm roughness.
+FrictionLaw swamee_jain_law() {
     FrictionLaw law;
     law.kind = FrictionLaw::Kind::swamee_jain;
     law.roughness_m = 4.4e-5;
     law.diameter_m = D;
     law.reynolds_per_flow = re_per_q;
+    return law;
+}
+
+TEST(SteadyStateIsolator, ExactOnTheSteadyStateOfAFlowDependentLaw) {
+    const FrictionLaw law = swamee_jain_law();
     for (double z = 5.0; z <= 80.0; z += 2.5) {
         Isolation i;
         const Profile p = leaking(law, z, 0.0049, 1e-4, 4.8);
@@ -149,11 +155,7 @@ TEST(SteadyStateIsolator, ExactOnTheSteadyStateOfAFlowDependentLaw) {
 }
 
 TEST(SteadyStateIsolator, OperatingPointChangesAndOffsetsAreHandled) {
-    FrictionLaw law;
-    law.kind = FrictionLaw::Kind::swamee_jain;
-    law.roughness_m = 4.4e-5;
-    law.diameter_m = D;
-    law.reynolds_per_flow = re_per_q;
+    const FrictionLaw law = swamee_jain_law();
     Isolation i;
     const double offset = 4.6e-6;  // the meters disagree by 0.1 % of the flow
     const Profile a = leaking(law, 31.0, 0.0049, 1e-4, 4.8);
@@ -177,6 +179,37 @@ TEST(SteadyStateIsolator, OperatingPointChangesAndOffsetsAreHandled) {
     // held off, 42 is not decided yet): 17 blocks of 42 samples.
     EXPECT_EQ(i.iso.samples(), 17u * 42u);
     EXPECT_EQ(i.iso.segment_samples(), 8u * 42u);
+}
+
+TEST(SteadyStateIsolator, TheOffsetsSlopeInTheFlowIsSplitBetweenTheMetersAsTheLeakMovesTheirFlows) {
+    const FrictionLaw law = swamee_jain_law();
+    // Meters that differ by δ(Q) = δ0 + b·(Q − Q̄), half of it each (the bench's span error,
+    // docs/algorithm.md "The meters' offset and the flow"): each reads its true flow plus
+    // δ0/2 + b/2 of its reading's change from its leak-free reading Q̄ ± δ0/2, solved for the
+    // reading.
+    const double b = 0.126, d0 = 9e-5, q_bar = 0.0049;
+    auto read_in = [&](double q) { return (q + d0 / 2 - b / 2 * (q_bar + d0 / 2)) / (1 - b / 2); };
+    auto read_out = [&](double q) { return (q - d0 / 2 + b / 2 * (q_bar - d0 / 2)) / (1 + b / 2); };
+    EXPECT_NEAR(read_in(q_bar) - read_out(q_bar), d0, 1e-18);  // leak-free: δ0 at Q̄
+    const Profile p = leaking(law, 31.0, 0.00495, 1e-4, 4.8);
+    auto run = [&](bool split) {
+        Isolation i;
+        i.warm({read_in(p.q_in), read_out(p.q_out), p.h_in, p.h_out}, 840);
+        i.iso.start(law, d0, 0.0, 0.0);
+        if (split) i.iso.set_offset_slope(b, q_bar);
+        for (int k = 0; k < 500; ++k)
+            i.add(read_in(p.q_in), read_out(p.q_out), p.h_in, p.h_out);
+        return std::pair{i.iso.position(), i.iso.leak_flow()};
+    };
+    const auto [z, leak] = run(true);
+    EXPECT_NEAR(z, 31.0, 1e-6);
+    EXPECT_NEAR(leak, 1e-4, 1e-12);
+    // With δ frozen at Q̄, each flow's change is read as it is metered: the balance is
+    // (Qin − Q̄)/(1 − b/2) − (Qout − Q̄)/(1 + b/2) = 5e-5/0.937 + 5e-5/1.063 here, and the
+    // flows' errors, of opposite sign, put the position metres off.
+    const auto [z0, leak0] = run(false);
+    EXPECT_NEAR(leak0, 5e-5 / (1 - b / 2) + 5e-5 / (1 + b / 2), 1e-12);
+    EXPECT_GT(std::abs(z0 - 31.0), 1.0) << z0;
 }
 
 TEST(SteadyStateIsolator, FlowNoiseDoesNotPullThePositionTowardsTheMiddle) {

@@ -78,4 +78,17 @@ TEST(LeakctlFormatting, TheStatusShowsTheTemperaturesWhenTheyAreRead) {
     EXPECT_THAT(table, HasSubstr("18.25 degC         -"));
 }
 
+TEST(LeakctlFormatting, TheStatusSaysWhenTheLeakFreeLearningIsHeld) {
+    json status = {{"state", "MONITORING"},
+                   {"t_s", 10.0},
+                   {"detector", {{"phi", -1e-9}, {"threshold", -5e-9}, {"learning_held", false}}}};
+    EXPECT_THAT(status_table(status), Not(HasSubstr("learning")));
+    status["detector"]["learning_held"] = true;
+    EXPECT_THAT(status_table(status),
+                HasSubstr("held: the meters' balance stepped beyond its learnt noise"));
+    // A daemon without the field: nothing.
+    status["detector"].erase("learning_held");
+    EXPECT_THAT(status_table(status), Not(HasSubstr("learning")));
+}
+
 }  // namespace

@@ -9,7 +9,8 @@ leakd_add_test(test_daemon
     test_rt_loop.cpp
     test_recorder.cpp
     test_event_loop.cpp
-  LIBS leakd_daemon leakd_ctl yaml-cpp)
+    test_journal_sink.cpp
+  LIBS leakd_daemon leakd_ctl yaml-cpp spdlog::spdlog)
 
 # The cycle alone links neither the daemon nor its sockets (leaksim runs it too).
 leakd_add_test(test_cycle SOURCES test_cycle.cpp LIBS leakd_cycle leakd_hal_sim leakd_scenario)

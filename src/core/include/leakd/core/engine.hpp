@@ -86,6 +86,20 @@ class Engine {
     /// The heads' resolution: the bias a quantised head leaves in the isolation's means.
     std::array<ResolutionEstimator, 2> head_resolution_;
     SteadyStateIsolator steady_;
+    /// The same isolation with δ frozen at the flow before the leak for both meters, while
+    /// steady_ splits δ's slope b between them: the difference, over b, is how the position
+    /// moves with b, and b's uncertainty enters the interval through it (docs/algorithm.md, "The
+    /// meters' offset and the flow"). Fed only while split_b_ is not 0.
+    SteadyStateIsolator steady_unsplit_;
+    double split_b_ = 0.0, split_b_std_ = 0.0;
+    /// Every call that feeds or tunes the isolation goes to both.
+    template <class F>
+    void each_isolator(F&& f) {
+        f(steady_);
+        if (split_b_ != 0.0) f(steady_unsplit_);
+    }
+    /// steady_'s interval with b's uncertainty.
+    [[nodiscard]] double steady_ci95() const;
     double rpf_ = 0.0;  ///< D/(A·ν): of the configured ν until a temperature is read
     double t_filtered_c_ = 0.0;
     bool have_temperature_ = false;

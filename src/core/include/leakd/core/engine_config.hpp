@@ -72,6 +72,9 @@ struct EngineConfig {
     /// Prior standard deviation of dδ/dQ, how the meters' difference moves with the flow
     /// (docs/algorithm.md, "The meters' offset and the flow"); 0: δ is one number.
     double learning_offset_flow_slope_max = 0.2;
+    /// After the alarm each meter misreads its own flow's change by half of dδ/dQ, as δ is
+    /// split evenly; false: δ frozen at the flow before the leak, for both meters.
+    bool learning_offset_split = true;
     /// The balance guard (docs/algorithm.md, "A step in the balance"): 0 sigmas, none.
     double learning_guard_sigmas = 3.5;
     double learning_guard_window_s = 10.0;

@@ -66,6 +66,9 @@ struct Estimate {
     double leak_flow_balance_m3s = none;  ///< window mean of Qin − Qout
     double flow_offset_m3s = none;        ///< learnt differential offset of the meters (frozen)
     double phi_std = none;                ///< learnt spread of Φ in leak-free operation
+    /// MONITORING: the balance guard holds the leak-free learning (the meters' balance stepped
+    /// beyond what its learnt noise explains: docs/algorithm.md, "A step in the balance").
+    bool learning_held = false;
     std::array<ChannelStatus, channel_count> status{};
     std::uint8_t fault_mask = 0;  ///< bit i: channel i failed
 };

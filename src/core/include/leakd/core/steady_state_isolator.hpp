@@ -74,6 +74,14 @@ class SteadyStateIsolator {
         beta_var_ = fit_slope_ ? beta_var : 0.0;
         beta_var_wide_ = fit_slope_ && !std::isnan(beta_var_wide) ? beta_var_wide : 0.0;
     }
+    /// δ's slope b in the flow, learnt across operating points (a span error of the meters),
+    /// and the flow Q̄ (m³/s) δ was frozen at. As δ is split evenly, so is b: each meter is
+    /// taken to misread a change of its own flow since the alarm by b/2 of it
+    /// (docs/algorithm.md, "The meters' offset and the flow"). b = 0 (the default): δ alone.
+    void set_offset_slope(double slope, double flow_m3s) {
+        span_ = std::isfinite(slope) && std::isfinite(flow_m3s) ? slope : 0.0;
+        span_flow_ = span_ != 0.0 ? flow_m3s : 0.0;
+    }
     /// The water's viscosity moved (temperature inputs): D/(A·ν) for the law.
     void set_reynolds_per_flow(double rpf) { law_.reynolds_per_flow = rpf; }
 
@@ -129,6 +137,7 @@ class SteadyStateIsolator {
     double level_factor_ = 1.0;
     double head_bias_ = 0.0;
     double offset_std_ = 0.0;
+    double span_ = 0.0, span_flow_ = 0.0;  ///< δ's slope b and the flow Q̄ it is frozen at
     double level_dof_ = std::numeric_limits<double>::infinity();
     bool fit_slope_ = false;
     double t0_ = 0.0, beta0_ = 0.0, beta_var_ = 0.0, beta_var_wide_ = 0.0;

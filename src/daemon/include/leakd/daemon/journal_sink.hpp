@@ -2,7 +2,7 @@
 // The journal as a snapshot sink: what the socket tells, told to operators reading the log
 // (spdlog: journald under systemd). Alarms, isolation results (or a solution outside the
 // pipe), the outputs going safe and back, state changes, valve tests that ran out, a replay's
-// bad input.
+// bad input, the leak-free learning held by the balance guard and resumed.
 
 #include <string>
 #include <vector>
@@ -24,6 +24,7 @@ class JournalSink final : public SnapshotSink {
     [[nodiscard]] static std::string daq_error_text(const Snapshot& s);
 
     double pipe_length_m_;
+    double guard_hold_s_;  ///< detector.learning.balance_guard_hold_s
     std::vector<std::string> valves_;
     Snapshot previous_{};
     bool have_previous_ = false;
