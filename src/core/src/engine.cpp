@@ -356,7 +356,8 @@ Estimate Engine::step(const Sample& s) {
         // The steady-state estimate is a least-squares mean of its own, with its confidence
         // interval; the window gives the spread of the running estimate of the other methods.
         if (config_.isolation_method == IsolationMethod::steady_state) {
-            place(e, steady_.position(), steady_ci95());
+            const double z = steady_.position();
+            place(e, z, steady_ci95(z));
             if (std::isfinite(e.position_m)) e.position_m = e.position_mean_m;
         } else {
             e.position_mean_m = positions_.mean();
@@ -402,8 +403,8 @@ void Engine::raise_alarm(double t_s) {
             learnt && config_.learn_flow_offset ? learnt_.offset_std_at(learnt_.flow) : 0.0;
         // δ's slope in the flow moves the meters' errors as the leak moves their flows. b is
         // shrunk by the variance of the slopes the data show beyond their noise (an empirical
-        // Bayes prior, b² − var(b) at least 0): at one flow b is noise about its prior's 0, and
-        // split it moved the 10 km line's positions by 1 % of its length.
+        // Bayes prior, b² − var(b) at least 0): at one flow b is noise about its prior's 0, with
+        // the prior's variance.
         const bool split = learnt && config_.learn_flow_offset && config_.learning_offset_split &&
                            learnt_.offset_valid && std::isfinite(learnt_.flow_offset_slope);
         const double b = learnt_.flow_offset_slope;
@@ -514,18 +515,16 @@ void Engine::step_observer(double h_in, double h_out, bool first_substeps) {
     }
 }
 
-double Engine::steady_ci95() const {
+double Engine::steady_ci95(double z) const {
     const double half = steady_.ci95();
     if (split_b_ == 0.0 || !(split_b_std_ > 0.0)) return half;
     // The position is linear in b to first order (docs/algorithm.md, "The meters' offset and
     // the flow"): dz/db from the two isolations, and b's standard uncertainty through it,
     // independent of the rest of the interval.
-    const double z = steady_.position(), z0 = steady_unsplit_.position();
+    const double z0 = steady_unsplit_.position();
     if (!std::isfinite(half) || !std::isfinite(z) || !std::isfinite(z0)) return half;
     const double b_part = 1.96 * std::abs((z - z0) / split_b_) * split_b_std_;
-    const double length = config_.pipe.length_m;
-    return std::min(std::hypot(half, b_part),
-                    std::max({std::abs(z), std::abs(length - z), length}));
+    return std::min(std::hypot(half, b_part), steady_.whole_pipe_from(z));
 }
 
 double Engine::flow_offset(double q) const {

@@ -273,7 +273,7 @@ double SteadyStateIsolator::ci95() const {
     if (!(s.aa > 0.0)) return std::numeric_limits<double>::quiet_NaN();
     const Fit slope_fit = fit();
     const double z = fit_slope_ ? slope_fit.z : (s.ah - p_.length_m * s.af) / s.aa;
-    const double whole_pipe = std::max({std::abs(z), std::abs(p_.length_m - z), p_.length_m});
+    const double whole_pipe = whole_pipe_from(z);
     // Noise: the spread of the batch positions over √(number of batches), with Student's t for
     // the few batches there are; fewer than two batches say nothing of the noise.
     if (batches_ < 2) return whole_pipe;

@@ -98,8 +98,8 @@ class Engine {
         f(steady_);
         if (split_b_ != 0.0) f(steady_unsplit_);
     }
-    /// steady_'s interval with b's uncertainty.
-    [[nodiscard]] double steady_ci95() const;
+    /// steady_'s interval about its position z, with b's uncertainty.
+    [[nodiscard]] double steady_ci95(double z) const;
     double rpf_ = 0.0;  ///< D/(A·ν): of the configured ν until a temperature is read
     double t_filtered_c_ = 0.0;
     bool have_temperature_ = false;

@@ -17,6 +17,7 @@
 // after the alarm", (A1)–(A4)): the water warms, the level moves, and z would follow it.
 // Allocation-free.
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -81,6 +82,10 @@ class SteadyStateIsolator {
     void set_offset_slope(double slope, double flow_m3s) {
         span_ = std::isfinite(slope) && std::isfinite(flow_m3s) ? slope : 0.0;
         span_flow_ = span_ != 0.0 ? flow_m3s : 0.0;
+    }
+    /// The widest half-width reported: the whole pipe seen from the position z.
+    [[nodiscard]] double whole_pipe_from(double z) const {
+        return std::max({std::abs(z), std::abs(p_.length_m - z), p_.length_m});
     }
     /// The water's viscosity moved (temperature inputs): D/(A·ν) for the law.
     void set_reynolds_per_flow(double rpf) { law_.reynolds_per_flow = rpf; }
