@@ -56,7 +56,7 @@ INSTANTIATE_TEST_SUITE_P(Plants, Targets,
 // learner, 60 s behind the data, sees it grow for minutes before the alarm. Without the
 // balance guard it learnt the leak as the meters' offset and most 1 % leaks were never found
 // (docs/accuracy.md §3); with it every one is, and placed within the targets' distances
-// (0.44 m and 0.84 m worst for five seeds), the delays counted from the leak's first trickle.
+// (0.46 m and 0.86 m worst for five seeds), the delays counted from the leak's first trickle.
 TEST(SlowLeak, ALeakOpeningOverTenMinutesIsFoundAndPlaced) {
     const char* scenario = "config/scenarios/robustness/slow-leak.yaml";
     const auto results = test::sweep(test::sim_config(), scenario, 3, {10.0, 42.0, 75.0}, "1%,2%");
@@ -274,6 +274,11 @@ TEST_P(ImposedOnRealData, EveryLeakIsFoundAndTheIntervalCoversIt) {
         SCOPED_TRACE(g.leak + " at " + std::to_string(g.position_m) + " m");
         EXPECT_EQ(g.false_alarms(), 0);
         EXPECT_EQ(g.detected(), static_cast<int>(g.runs.size()));
+        // 2 % leaks within the target's 30 s; 1 % leaks within 95 s, not the target's 60 s: run
+        // 2's slowest seed, whose balance had wandered low at the onset, crosses the balance
+        // guard a minute late (87 s held from where the balance left its level, 107 s with only
+        // the last 30 s before the crossing held: docs/algorithm.md, "A step in the balance").
+        EXPECT_LE(g.max_delay(), g.leak == "2%" ? 30.0 : 95.0);
         covered += g.covered();
         isolated += g.isolated();
     }

@@ -65,9 +65,11 @@ void LeakFreeLearner::add(const LearnerInput& in, const SteadinessDetector& stea
     // from the one it was computed with.
     const OffsetAtFlow at_x = offset_at_flow(0.5 * (x.q_in + x.q_out));
     const bool steady = steadiness.steady(x.block);
-    // A steady sample the balance guard holds is not learnt at all; in a transient Φ is
-    // learnt as ever (the threshold must cover the transients' Φ).
-    if (mark.held && steady) {
+    // A sample the balance guard holds is not learnt at all, in a transient neither: the
+    // leak's own opening is one, and its Φ learnt widened the threshold ahead of the leak's Φ
+    // (docs/algorithm.md, "A step in the balance"). The transients of a leak-free pipe are
+    // learnt while the balance is within its spread.
+    if (mark.held) {
         level_.interrupt();
         offset_drift_.interrupt();
         return;
@@ -181,15 +183,20 @@ void LeakFreeLearner::watch(const LearnerInput& in) {
         // does not slip in.
         const double dev = std::abs(guard_mean_ - guard_spread_.mean());
         const bool off = dev > (guard_on_ ? 0.5 : 1.0) * p_.guard_sigmas * sd;
+        guard_since_calm_ = dev <= 0.5 * p_.guard_sigmas * sd ? 0 : guard_since_calm_ + 1;
         if (!off) {
             guard_on_ = guard_disarmed_ = false;
         } else if (!guard_on_ && !guard_disarmed_) {
             guard_on_ = true;
             guard_since_s_ = in.t_s;
-            // The window crossed after the step began: its samples are held too.
-            const std::size_t back = std::min(
-                line_.size() - 1,
-                static_cast<std::size_t>(std::ceil(3.0 * p_.guard_window_s / p_.sample_period_s)));
+            // The window crossed after the step began: the samples since it was last within
+            // the release level, and one window before (the window lags the step), are held
+            // too; at least three windows. A leak that real meters' wander half hides crosses
+            // late: run 2's slowest one a minute after its onset.
+            const auto window =
+                static_cast<std::size_t>(std::ceil(p_.guard_window_s / p_.sample_period_s));
+            const std::size_t back =
+                std::min(line_.size() - 1, std::max(3 * window, guard_since_calm_ + window));
             for (std::size_t i = 1; i <= back; ++i)
                 guard_line_[(head_ + line_.size() - i) % line_.size()].held = true;
         } else if (guard_on_ && in.t_s - guard_since_s_ > p_.guard_hold_s) {
@@ -231,6 +238,7 @@ LeakFreeLearner::OffsetSlope LeakFreeLearner::offset_slope(double offset_std) co
 void LeakFreeLearner::flush_delay() {
     head_ = filled_ = 0;
     guard_n_ = 0;
+    guard_since_calm_ = 0;
     level_.interrupt();
     offset_drift_.interrupt();
 }

@@ -48,11 +48,11 @@ RecordingFormat::RecordingFormat(std::vector<std::string> valves, bool temperatu
         "leak_flow_m3s,leak_flow_balance_m3s";
     for (const auto& v : valves_)
         header_ += ",valve_" + v + "_percent";
-    header_ += '\n';
+    header_ += ",learning_held\n";
 }
 
 std::size_t RecordingFormat::max_row_length() const {
-    return 32 * (48 + (temperatures_ ? 2 : 0) + valves_.size()) + 64;
+    return 32 * (49 + (temperatures_ ? 2 : 0) + valves_.size()) + 64;
 }
 
 void RecordingFormat::append_row(const core::Sample& s, std::span<const double> ma,
@@ -83,6 +83,7 @@ void RecordingFormat::append_row(const core::Sample& s, std::span<const double> 
         put(out, v, 10);
     for (std::size_t i = 0; i < valves_.size(); ++i)
         put(out, i < valve_percent.size() ? valve_percent[i] : NAN, 6);
+    put(out, std::string_view(e.learning_held ? "1" : "0"));
     out.back() = '\n';
 }
 

@@ -541,6 +541,21 @@ TEST(LeakFreeLearner, ABalanceStepIsHeldFromTheStatisticsUntilItsHoldEnds) {
     EXPECT_NEAR(small.flow_offset, after_a_balance_step(0.0, 3.3e-8, 25.0).flow_offset, 1e-15);
 }
 
+TEST(LeakFreeLearner, AHeldTransientsPhiIsNotLearntEither) {
+    // The step is a transient for the steadiness detector's 10 s hold-off (a leak's opening is
+    // one): held, its Φ is not learnt, from the crossing to the end of the hold; without the
+    // guard Φ is learnt through it, 9 s more between 3 s and 12 s after the step.
+    const double unguarded = after_a_balance_step(0.0, 1e-6, 12.0).phi_seconds -
+                             after_a_balance_step(0.0, 1e-6, 3.0).phi_seconds;
+    EXPECT_NEAR(unguarded, 9.0, 0.05);
+    const core::LearntState early = after_a_balance_step(3.5, 1e-6, 3.0);
+    const core::LearntState late = after_a_balance_step(3.5, 1e-6, 12.0);
+    EXPECT_TRUE(early.guarded);
+    EXPECT_TRUE(late.guarded);
+    EXPECT_EQ(late.phi_seconds, early.phi_seconds);
+    EXPECT_GT(late.phi_seconds, 50.0);  // the minute before the step is in
+}
+
 /// The prototype's engine learning from a short start: a 10 s delay line, 2 s steadiness blocks
 /// (decided within it), 30 s of data before the offset and the threshold are learnt.
 core::EngineConfig quick_learning_engine(double time_constant_s) {

@@ -1,6 +1,7 @@
 // The recording: docs/recording.md's columns and the superset, rotation, flushing, reopening,
 // and that it reads back through the replay reader.
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -8,6 +9,7 @@
 
 #include "daemon_test_support.hpp"
 #include "leakd/daemon/recorder.hpp"
+#include "leakd/recording/recording_format.hpp"
 #include "leakd/recording/recording_reader.hpp"
 
 using namespace leakd;
@@ -48,7 +50,7 @@ TEST(Recorder, TheHeaderHoldsTheContractsColumnsAndMore) {
     EXPECT_EQ(h.rfind("t_s,q_in_m3s,q_out_m3s,h_in_m,h_out_m,", 0), 0u);
     for (const char* col :
          {"q_in_ma", "q_in_status", "q_in_filt_m3s", "phi", "friction", "state", "position_mean_m",
-          "valve_V-1_percent", "cycle", "outputs", "wake_latency_us"})
+          "valve_V-1_percent", "learning_held", "cycle", "outputs", "wake_latency_us"})
         EXPECT_NE(h.find(col), std::string::npos) << col;
 }
 
@@ -136,6 +138,37 @@ TEST(Recorder, AnUnwritableDirectoryIsAnErrorNamingIt) {
         FAIL() << "opened";
     } catch (const std::runtime_error& e) {
         EXPECT_NE(std::string(e.what()).find("/proc/leakd-cannot-be-here"), std::string::npos);
+    }
+}
+
+TEST(Recorder, TheBalanceGuardsHoldIsAColumn) {
+    const common::RecordingFormat format({"V-1", "V-2"});
+    const auto cells = [](const std::string& line) {
+        std::vector<std::string> out;
+        std::size_t from = 0;
+        for (std::size_t at = line.find(',');; at = line.find(',', from)) {
+            out.push_back(line.substr(from, at - from));
+            if (at == std::string::npos) break;
+            from = at + 1;
+        }
+        return out;
+    };
+    std::string header = format.header();
+    header.pop_back();  // the newline
+    const auto names = cells(header);
+    const auto col = std::find(names.begin(), names.end(), "learning_held") - names.begin();
+    ASSERT_LT(static_cast<std::size_t>(col), names.size()) << header;
+    for (const bool held : {false, true}) {
+        auto s = snapshot(7, 0.118);
+        s.estimate.learning_held = held;
+        std::string row;
+        format.append_row(s.sample, s.ma, s.estimate, {s.valve_percent.data(), s.valve_count}, row);
+        EXPECT_LE(row.size(), format.max_row_length());
+        ASSERT_EQ(row.back(), '\n');
+        row.pop_back();
+        const auto values = cells(row);
+        ASSERT_EQ(values.size(), names.size()) << row;
+        EXPECT_EQ(values[static_cast<std::size_t>(col)], held ? "1" : "0");
     }
 }
 

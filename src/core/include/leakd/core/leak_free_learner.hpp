@@ -227,6 +227,9 @@ class LeakFreeLearner {
     EwStat guard_spread_;
     bool guard_on_ = false, guard_disarmed_ = false;
     double guard_since_s_ = 0.0;
+    /// Live samples since the balance's window was last within the guard's release level
+    /// (guard_sigmas/2 spreads): where a step that crosses the guard later began.
+    std::size_t guard_since_calm_ = 0;
 };
 
 }  // namespace leakd::core
