@@ -53,7 +53,7 @@ double value_of(const Snapshot& s, Quantity q) {
 void set_flag(Image& image, unsigned bit, bool on) {
     if (!on) return;
     image.registers[flags] = static_cast<std::uint16_t>(image.registers[flags] | (1u << bit));
-    image.discrete[bit] = 1;
+    if (bit < flag_count) image.discrete[bit] = 1;
 }
 
 }  // namespace
@@ -120,6 +120,7 @@ Image image_of(const Snapshot& s, common::FloatWordOrder order, bool measures_te
     set_flag(image, flag_isolated, e.state == core::EngineState::isolated);
     set_flag(image, flag_daq_parked, s.daq_parked);
     set_flag(image, flag_position_outside, e.position_outside);
+    set_flag(image, flag_learning_held, e.learning_held);
 
     for (std::size_t i = 0; i < quantity_count; ++i) {
         const auto q = static_cast<Quantity>(i);

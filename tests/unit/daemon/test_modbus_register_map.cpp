@@ -72,6 +72,24 @@ TEST(ModbusRegisterMap, StateFlagsHeartbeatAndTime) {
         12346u);  // 0.1 s
     EXPECT_EQ(im.registers[map::valve_count], 3);
     EXPECT_EQ(im.registers[map::map_version], 1);
+    EXPECT_FALSE(flags & (1u << map::flag_learning_held));
+}
+
+TEST(ModbusRegisterMap, TheLearningHeldIsBitEightOfTheFlagsAndNoDiscreteInput) {
+    auto s = isolated_leak();
+    s.estimate.state = EngineState::monitoring;
+    s.estimate.alarm_t_s = NAN;
+    s.estimate.learning_held = true;
+    // Discrete input 8 stays the first valve's test: 1 while it runs, 0 when none does.
+    const auto testing = map::image_of(s, FloatWordOrder::high_first, false);
+    EXPECT_EQ(testing.registers[map::flags] & (1u << map::flag_learning_held), 1u << 8);
+    EXPECT_EQ(testing.discrete[map::first_valve_test_input], 1);
+    s.valve_expires_t_s.fill(NAN);
+    s.valve_count = 0;  // nor does the flag reach it where no valve is driven
+    const auto idle = map::image_of(s, FloatWordOrder::high_first, false);
+    EXPECT_EQ(idle.registers[map::flags] & (1u << map::flag_learning_held), 1u << 8);
+    EXPECT_EQ(idle.discrete[map::first_valve_test_input], 0);
+    EXPECT_EQ(map::first_valve_test_input, map::flag_learning_held);
 }
 
 TEST(ModbusRegisterMap, FloatsInBothWordOrdersAndScaledIntegersBeside) {

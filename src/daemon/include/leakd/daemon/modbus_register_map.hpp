@@ -34,7 +34,10 @@ inline constexpr unsigned flag_outputs_safe = 4;      ///< the outputs are held 
 inline constexpr unsigned flag_isolated = 5;          ///< ISOLATED: the position is settled
 inline constexpr unsigned flag_daq_parked = 6;        ///< the DAQ is parked, being reopened
 inline constexpr unsigned flag_position_outside = 7;  ///< no position: outside the pipe
-inline constexpr std::size_t flag_count = 8;
+inline constexpr std::size_t flag_count = 8;          ///< the bits mirrored as discrete inputs
+/// In register 1 only (an extension of map version 1): discrete input 8 is the first valve
+/// test's. MONITORING with the leak-free learning held by the balance guard.
+inline constexpr unsigned flag_learning_held = 8;
 
 /// The quantities: each a block of 4 registers from `first_quantity`: float32 (2 registers,
 /// the configured word order), the scaled int16 (value × scale, rounded, clipped to
