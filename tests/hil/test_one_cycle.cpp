@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "csv_cells.hpp"
 #include "leakd_process.hpp"
 
 namespace {
@@ -21,15 +22,7 @@ using leakd::hil::sh;
 using leakd::hil::TempDir;
 const std::string& src = leakd::hil::source_dir;
 
-std::vector<std::string> split(const std::string& line) {
-    std::vector<std::string> out;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ','))
-        out.push_back(cell);
-    if (!line.empty() && line.back() == ',') out.emplace_back();
-    return out;
-}
+using leakd::test::csv_cells;
 
 std::string strip_newline(std::string s) {
     while (!s.empty() && (s.back() == '\n' || s.back() == '\r'))
@@ -68,8 +61,8 @@ TEST(OneCycle, LeaksimAndLeakdRecordTheSameRowsOnTheSameScenario) {
 
     ASSERT_GE(sim_rows.size(), 2u);
     ASSERT_GE(daemon_rows.size(), 2u);
-    const std::vector<std::string> sim_header = split(strip_newline(sim_rows[0]));
-    const std::vector<std::string> daemon_header = split(strip_newline(daemon_rows[0]));
+    const std::vector<std::string> sim_header = csv_cells(strip_newline(sim_rows[0]));
+    const std::vector<std::string> daemon_header = csv_cells(strip_newline(daemon_rows[0]));
     // leakd's header is leaksim's, then its own columns.
     ASSERT_GT(daemon_header.size(), sim_header.size());
     ASSERT_TRUE(std::equal(sim_header.begin(), sim_header.end(), daemon_header.begin()))
@@ -83,8 +76,8 @@ TEST(OneCycle, LeaksimAndLeakdRecordTheSameRowsOnTheSameScenario) {
     const std::size_t rows = std::min(daemon_rows.size(), sim_rows.size());
     std::size_t alarm_row = 0;
     for (std::size_t i = 1; i < rows; ++i) {
-        const std::vector<std::string> a = split(strip_newline(sim_rows[i]));
-        std::vector<std::string> b = split(strip_newline(daemon_rows[i]));
+        const std::vector<std::string> a = csv_cells(strip_newline(sim_rows[i]));
+        std::vector<std::string> b = csv_cells(strip_newline(daemon_rows[i]));
         ASSERT_GE(b.size(), a.size()) << "row " << i;
         b.resize(a.size());
         ASSERT_EQ(a, b) << "row " << i << "\nleaksim: " << sim_rows[i]
@@ -93,7 +86,7 @@ TEST(OneCycle, LeaksimAndLeakdRecordTheSameRowsOnTheSameScenario) {
     }
     EXPECT_GT(alarm_row, 0u) << "the alarm is among the rows compared";
     // The first row is stamped 0, as the first period of the loop.
-    EXPECT_EQ(split(strip_newline(sim_rows[1]))[0], "0");
+    EXPECT_EQ(csv_cells(strip_newline(sim_rows[1]))[0], "0");
 }
 
 }  // namespace

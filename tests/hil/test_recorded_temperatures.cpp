@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "csv_cells.hpp"
 #include "hil_support.hpp"
 #include "leakd/sim/scenario_run.hpp"
 
@@ -18,14 +19,7 @@ using namespace leakd;
 
 namespace {
 
-std::vector<std::string> split(const std::string& line) {
-    std::vector<std::string> out;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ','))
-        out.push_back(cell);
-    return out;
-}
+using leakd::test::csv_cells;
 
 std::size_t column(const std::vector<std::string>& header, const std::string& name) {
     for (std::size_t i = 0; i < header.size(); ++i)
@@ -44,9 +38,9 @@ std::vector<std::string> recorded_header(const std::vector<std::string>& overrid
     std::ifstream in(o.record_path);
     std::string line, last;
     std::getline(in, line);
-    const std::vector<std::string> header = split(line);
+    const std::vector<std::string> header = csv_cells(line);
     while (std::getline(in, last))
-        if (!last.empty()) *last_row = split(last);
+        if (!last.empty()) *last_row = csv_cells(last);
     std::remove(o.record_path.c_str());
     return header;
 }

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "csv_cells.hpp"
 #include "daemon_test_support.hpp"
 #include "leakd/daemon/recorder.hpp"
 #include "leakd/recording/recording_format.hpp"
@@ -143,19 +144,9 @@ TEST(Recorder, AnUnwritableDirectoryIsAnErrorNamingIt) {
 
 TEST(Recorder, TheBalanceGuardsHoldIsAColumn) {
     const common::RecordingFormat format({"V-1", "V-2"});
-    const auto cells = [](const std::string& line) {
-        std::vector<std::string> out;
-        std::size_t from = 0;
-        for (std::size_t at = line.find(',');; at = line.find(',', from)) {
-            out.push_back(line.substr(from, at - from));
-            if (at == std::string::npos) break;
-            from = at + 1;
-        }
-        return out;
-    };
     std::string header = format.header();
     header.pop_back();  // the newline
-    const auto names = cells(header);
+    const auto names = test::csv_cells(header);
     const auto col = std::find(names.begin(), names.end(), "learning_held") - names.begin();
     ASSERT_LT(static_cast<std::size_t>(col), names.size()) << header;
     for (const bool held : {false, true}) {
@@ -166,7 +157,7 @@ TEST(Recorder, TheBalanceGuardsHoldIsAColumn) {
         EXPECT_LE(row.size(), format.max_row_length());
         ASSERT_EQ(row.back(), '\n');
         row.pop_back();
-        const auto values = cells(row);
+        const auto values = test::csv_cells(row);
         ASSERT_EQ(values.size(), names.size()) << row;
         EXPECT_EQ(values[static_cast<std::size_t>(col)], held ? "1" : "0");
     }
