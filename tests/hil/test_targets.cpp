@@ -1,6 +1,7 @@
 // Issue 4 §3 in reduced form (fewer seeds than the README's table): the targets of the improved
 // detector, on the nominal plant and on plants it was not tuned to. Release build only (`long`).
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <ostream>
@@ -75,6 +76,33 @@ TEST(SlowLeak, ALeakOpeningOverTenMinutesIsFoundAndPlaced) {
         cases += static_cast<int>(g.runs.size());
     }
     EXPECT_LT(found_unguarded, cases) << "the guard made no difference";
+}
+
+// A pipe that has run leak-free for an hour while the water warms by 2 degC/h, with every
+// instrument of the combined variant (docs/algorithm.md, "The level's slope after the alarm",
+// A6): the hour resolves the friction level's slope, and the fit after the alarm keeps close to
+// it. With the slope's square as the prior's doubt, as for minutes of data
+// (`level_slope_resolved_sigmas: 0`), the fit followed the noisy data after the leak instead:
+// 1.64 m and 3.11 m worst mean on these three seeds, 25 of 30 cases covered on five.
+TEST(WarmingPipe, AnHoursLearntSlopeHoldsThePositionAndItsInterval) {
+    const char* scenario = "config/scenarios/instruments/combined-1h.yaml";
+    const std::vector<double> positions{10.0, 42.0, 75.0};
+    double worst_two = 0.0;
+    for (const auto& g :
+         test::groups(test::sweep(test::sim_config(), scenario, 3, positions, "1%,2%"))) {
+        SCOPED_TRACE(g.leak + " at " + std::to_string(g.position_m) + " m");
+        EXPECT_EQ(g.false_alarms(), 0);
+        EXPECT_EQ(g.detected(), static_cast<int>(g.runs.size()));
+        EXPECT_LE(g.mean_abs_error(), g.leak == "2%" ? 1.0 : 2.0);
+        EXPECT_EQ(g.covered(), g.isolated());
+        if (g.leak == "2%") worst_two = std::max(worst_two, g.mean_abs_error());
+    }
+    double worst_unresolved = 0.0;
+    for (const auto& g : test::groups(
+             test::sweep(test::sim_config({"detector.learning.level_slope_resolved_sigmas=0"}),
+                         scenario, 3, positions, "2%")))
+        worst_unresolved = std::max(worst_unresolved, g.mean_abs_error());
+    EXPECT_GT(worst_unresolved, worst_two + 0.3) << "the resolved slope made no difference";
 }
 
 // What the operator sees of it: the estimates say the learning is held (status

@@ -422,14 +422,24 @@ void Engine::raise_alarm(double t_s) {
         const LevelForecast& lf = learnt_.level_forecast;
         // The slope after the alarm is fitted; the learnt one is its prior, with its variance
         // and its square (a slope from minutes of data is not told from none: docs/algorithm.md,
-        // "The level's slope after the alarm"). The interval also reaches the fit with the
-        // slopes a line through the leak-free batches cannot exclude (A5).
-        if (learnt && config_.learning_level_trend == LevelTrend::fit && learnt_.level > 0.0)
+        // "The level's slope after the alarm"), the square saturating at k² times the variance
+        // of the slopes a line through the leak-free batches cannot exclude (A6: a slope they
+        // resolve is in doubt by no more). The interval also reaches the fit with those slopes
+        // (A5).
+        if (learnt && config_.learning_level_trend == LevelTrend::fit && learnt_.level > 0.0) {
+            const double square = lf.slope * lf.slope;
+            const double k2 =
+                config_.learning_slope_resolved_sigmas * config_.learning_slope_resolved_sigmas;
+            const double resolved = k2 * lf.slope_resolution;
+            const double doubt = k2 > 0.0 && square > 0.0 && std::isfinite(resolved)
+                                     ? square * resolved / (square + resolved)
+                                     : square;
+            const double l2 = learnt_.level * learnt_.level;
             each_isolator([&](SteadyStateIsolator& i) {
                 i.set_slope_prior(learnt_.level_time_s, lf.slope / learnt_.level,
-                                  (lf.c2 + lf.slope * lf.slope) / (learnt_.level * learnt_.level),
-                                  lf.slope_resolution / (learnt_.level * learnt_.level));
+                                  (lf.c2 + doubt) / l2, lf.slope_resolution / l2);
             });
+        }
     }
     state_ = EngineState::leak;
     isolate_from_ = k_ + settle_samples_;

@@ -144,6 +144,25 @@ TEST(ConfigLoader, LevelTrendIsAChoiceWithFitByDefault) {
     EXPECT_THAT(e.what(), HasSubstr("'sideways' is not one of: off, widen, extrapolate, fit"));
 }
 
+TEST(ConfigLoader, TheSlopesResolvedSigmasDefaultToThreeAndAreNotNegative) {
+    EXPECT_DOUBLE_EQ(
+        parse_config(prototype_text(), "test.yaml").engine.learning_slope_resolved_sigmas, 3.0);
+    EXPECT_DOUBLE_EQ(
+        parse_config(with_line("    level_slope_resolved_sigmas: [^\n]*", ""), "test.yaml")
+            .engine.learning_slope_resolved_sigmas,
+        3.0);
+    EXPECT_DOUBLE_EQ(
+        parse_config(with_line("level_slope_resolved_sigmas: 3", "level_slope_resolved_sigmas: 0"),
+                     "test.yaml")
+            .engine.learning_slope_resolved_sigmas,
+        0.0);
+    const auto text =
+        with_line("level_slope_resolved_sigmas: 3", "level_slope_resolved_sigmas: -2");
+    const auto e = error_of(text);
+    EXPECT_EQ(e.key(), "detector.learning.level_slope_resolved_sigmas");
+    EXPECT_EQ(e.where().line, line_of(text, "level_slope_resolved_sigmas: -2"));
+}
+
 TEST(ConfigLoader, TheBalanceGuardsKeysAndTheirRanges) {
     const auto c = parse_config(
         with_line("balance_guard_hold_s: 600\\.0", "balance_guard_hold_s: 90"), "test.yaml");

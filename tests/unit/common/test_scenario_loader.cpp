@@ -417,7 +417,9 @@ TEST(ScenarioInstruments, EveryInstrumentsScenarioLoads) {
         EXPECT_NO_THROW((void)load_scenario(f.path().string(), sim_config())) << f.path();
         ++n;
     }
-    EXPECT_EQ(n, 22);  // eleven instrument cases, each as a leak template and leak-free for 6 h
+    // Eleven instrument cases, each as a leak template and leak-free for 6 h, and two of them
+    // after an hour leak-free (warming-1h, combined-1h).
+    EXPECT_EQ(n, 24);
 }
 
 TEST(ScenarioInstruments, TheMeterScenariosGiveTheOutletMeterItsSpanError) {

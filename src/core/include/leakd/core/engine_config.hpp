@@ -80,6 +80,10 @@ struct EngineConfig {
     double learning_guard_window_s = 10.0;
     double learning_guard_hold_s = 600.0;
     LevelTrend learning_level_trend = LevelTrend::fit;  ///< a slope of the law's level
+    /// With `fit`: a learnt slope this many of its standard errors from none is resolved, and
+    /// the prior's doubt of it saturates there (docs/algorithm.md, "The level's slope after the
+    /// alarm"); 0: the slope's square alone.
+    double learning_slope_resolved_sigmas = 3.0;
     /// a = min(floor, mean(Φ) − k·std(Φ)) once the learner has threshold_min_s of Φ: guideline
     /// 1 on line, never more sensitive than the floor. Before, a default that follows the
     /// operating point. Floor and default are Φ's level for a leak of the given fraction of the
