@@ -105,6 +105,21 @@ TEST(WarmingPipe, AnHoursLearntSlopeHoldsThePositionAndItsInterval) {
     EXPECT_GT(worst_unresolved, worst_two + 0.3) << "the resolved slope made no difference";
 }
 
+// The same hour of warming, then the water steady from the leak's onset: the slope learnt before
+// the leak is wrong after it. The position keeps to it (about 1 m and 2 m off), and the interval
+// reaches the fit that doubts the slope as a whole (A6); without that reach it covered 5 of 30
+// cases on five seeds.
+TEST(WarmingPipe, AWarmingThatStopsAtTheLeakIsWithinTheInterval) {
+    for (const auto& g : test::groups(
+             test::sweep(test::sim_config(), "config/scenarios/instruments/warming-1h-stops.yaml",
+                         3, {10.0, 42.0, 75.0}, "1%,2%"))) {
+        SCOPED_TRACE(g.leak + " at " + std::to_string(g.position_m) + " m");
+        EXPECT_EQ(g.detected(), static_cast<int>(g.runs.size()));
+        EXPECT_EQ(g.covered(), g.isolated());
+        EXPECT_LE(g.mean_abs_error(), g.leak == "2%" ? 1.5 : 3.0);
+    }
+}
+
 // What the operator sees of it: the estimates say the learning is held (status
 // `detector.learning_held`, the journal's line) from within the leak's opening until the alarm,
 // never after it, and never without the guard.

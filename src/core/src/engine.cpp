@@ -425,7 +425,8 @@ void Engine::raise_alarm(double t_s) {
         // "The level's slope after the alarm"), the square saturating at k² times the variance
         // of the slopes a line through the leak-free batches cannot exclude (A6: a slope they
         // resolve is in doubt by no more). The interval also reaches the fit with those slopes
-        // (A5).
+        // (A5), or with the slope doubted as a whole where that is wider (A6: a drift that
+        // changes after the data, a warming that stops).
         if (learnt && config_.learning_level_trend == LevelTrend::fit && learnt_.level > 0.0) {
             const double square = lf.slope * lf.slope;
             const double k2 =
@@ -437,7 +438,8 @@ void Engine::raise_alarm(double t_s) {
             const double l2 = learnt_.level * learnt_.level;
             each_isolator([&](SteadyStateIsolator& i) {
                 i.set_slope_prior(learnt_.level_time_s, lf.slope / learnt_.level,
-                                  (lf.c2 + doubt) / l2, lf.slope_resolution / l2);
+                                  (lf.c2 + doubt) / l2,
+                                  std::max(lf.slope_resolution, lf.c2 + square) / l2);
             });
         }
     }

@@ -417,9 +417,9 @@ TEST(ScenarioInstruments, EveryInstrumentsScenarioLoads) {
         EXPECT_NO_THROW((void)load_scenario(f.path().string(), sim_config())) << f.path();
         ++n;
     }
-    // Eleven instrument cases, each as a leak template and leak-free for 6 h, and two of them
-    // after an hour leak-free (warming-1h, combined-1h).
-    EXPECT_EQ(n, 24);
+    // Eleven instrument cases, each as a leak template and leak-free for 6 h, and three after an
+    // hour leak-free (warming-1h, warming-1h-stops, combined-1h).
+    EXPECT_EQ(n, 25);
 }
 
 TEST(ScenarioInstruments, TheMeterScenariosGiveTheOutletMeterItsSpanError) {
