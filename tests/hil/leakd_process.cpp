@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <poll.h>
+#include <regex>
 #include <signal.h>
 #include <sstream>
 #include <sys/socket.h>
@@ -262,6 +263,17 @@ Lines read_lines(const std::string& path) {
         l.lines.push_back(text.substr(from, nl - from));
     l.partial_tail = from < text.size();
     return l;
+}
+
+int logged_modbus_port(const Leakd& d) {
+    const std::regex re("modbus: listening on \\S+ port ([0-9]+)");
+    for (int i = 0; i < 400; ++i) {
+        std::smatch m;
+        const std::string log = read_text(d.log);
+        if (std::regex_search(log, m, re)) return std::stoi(m[1]);
+        std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    }
+    return 0;
 }
 
 }  // namespace leakd::hil

@@ -113,6 +113,10 @@ class Client {
 /// last value).
 bool wait_for(const std::function<bool()>& cond, double timeout_s);
 
+/// The port leakd's Modbus server logged ("modbus: listening on 127.0.0.1 port N"), 0 if none
+/// within 10 s.
+int logged_modbus_port(const Leakd& d);
+
 /// The recording files of a directory (leakd-*.csv), sorted by name.
 std::vector<std::string> recordings(const std::string& dir);
 

@@ -5,15 +5,12 @@
 // well-behaved poller is answered every time with a moving heartbeat, the socket answers, and
 // no deadline is missed (unless this machine itself stalled for half a period).
 
-#include <arpa/inet.h>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <modbus/modbus.h>
-#include <netinet/in.h>
 #include <poll.h>
 #include <random>
-#include <regex>
 #include <string>
 #include <sys/socket.h>
 #include <thread>
@@ -24,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "leakd_process.hpp"
+#include "tcp_connect.hpp"
 
 using json = nlohmann::json;
 using leakd::hil::Leakd;
@@ -31,32 +29,9 @@ using leakd::hil::LeakdArgs;
 using leakd::hil::TempDir;
 using Clock = std::chrono::steady_clock;
 
+using leakd::test::tcp_connect_loopback;
+
 namespace {
-
-int modbus_port(const Leakd& d) {
-    const std::regex re("modbus: listening on \\S+ port ([0-9]+)");
-    for (int i = 0; i < 400; ++i) {
-        std::smatch m;
-        const std::string log = leakd::hil::read_text(d.log);
-        if (std::regex_search(log, m, re)) return std::stoi(m[1]);
-        std::this_thread::sleep_for(std::chrono::milliseconds(25));
-    }
-    return 0;
-}
-
-int raw_connect(int port, int rcvbuf = 0) {
-    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-    if (rcvbuf > 0) ::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_port = htons(static_cast<std::uint16_t>(port));
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-        ::close(fd);
-        return -1;
-    }
-    return fd;
-}
 
 /// The worst oversleep of a 10 ms sleep in this process: how much the machine stalled.
 class StallProbe {
@@ -94,7 +69,7 @@ TEST(ModbusAbuse, NoClientHarmsTheLoopOrTheOthers) {
                                      "modbus.port=0", "--set",
                                      "modbus.max_clients=" + std::to_string(max_clients), "--set",
                                      "modbus.idle_timeout_s=1"}});
-    const int port = modbus_port(d);
+    const int port = leakd::hil::logged_modbus_port(d);
     ASSERT_GT(port, 0) << leakd::hil::read_text(d.log);
     std::this_thread::sleep_for(std::chrono::seconds(1));
     const json before = d.status();
@@ -134,7 +109,7 @@ TEST(ModbusAbuse, NoClientHarmsTheLoopOrTheOthers) {
     std::mt19937 rng(15);
     int garbage_closed = 0;
     for (int i = 0; i < 20; ++i) {
-        const int fd = raw_connect(port);
+        const int fd = tcp_connect_loopback(port);
         if (fd < 0) continue;
         std::string junk = i % 3 == 0   ? std::string("GET / HTTP/1.1\r\n\r\n")
                            : i % 3 == 1 ? std::string("\x16\x03\x01\x02\x00\x01\x00\x01\xfc", 9)
@@ -151,7 +126,7 @@ TEST(ModbusAbuse, NoClientHarmsTheLoopOrTheOthers) {
     // 2. Headers cut short, held open (closed by the idle timeout, 1 s here).
     std::vector<int> cut;
     for (int i = 0; i < 2; ++i) {
-        const int fd = raw_connect(port);
+        const int fd = tcp_connect_loopback(port);
         const unsigned char header[] = {0, 1, 0, 0, 0};
         (void)::send(fd, header, sizeof header, MSG_NOSIGNAL);
         cut.push_back(fd);
@@ -159,14 +134,14 @@ TEST(ModbusAbuse, NoClientHarmsTheLoopOrTheOthers) {
     // 3. A thousand connect/disconnect cycles.
     int connected = 0;
     for (int i = 0; i < 1000; ++i) {
-        const int fd = raw_connect(port);
+        const int fd = tcp_connect_loopback(port);
         if (fd >= 0) {
             ++connected;
             ::close(fd);
         }
     }
     // 4. A client that never reads: pipelined requests until the server gives up on it.
-    const int greedy = raw_connect(port, 4096);
+    const int greedy = tcp_connect_loopback(port, 4096);
     const unsigned char req[] = {0, 9, 0, 0, 0, 6, 1, 4, 0, 0, 0, 100};
     bool greedy_closed = false;
     const auto greedy_end = Clock::now() + std::chrono::seconds(10);
@@ -183,8 +158,8 @@ TEST(ModbusAbuse, NoClientHarmsTheLoopOrTheOthers) {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     std::vector<int> held;
     for (int i = 0; i < max_clients - 1; ++i)
-        held.push_back(raw_connect(port));
-    const int extra = raw_connect(port);
+        held.push_back(tcp_connect_loopback(port));
+    const int extra = tcp_connect_loopback(port);
     char buf[8];
     pollfd p{extra, POLLIN, 0};
     const bool extra_closed = ::poll(&p, 1, 2000) == 1 && ::recv(extra, buf, sizeof buf, 0) <= 0;

@@ -35,18 +35,6 @@ namespace {
 
 const std::string client_py = leakd::hil::source_dir + "/tests/hil/modbus_client.py";
 
-/// The port leakd logged ("modbus: listening on 127.0.0.1 port N"), 0 if none within 10 s.
-int modbus_port(const Leakd& d) {
-    const std::regex re("modbus: listening on \\S+ port ([0-9]+)");
-    for (int i = 0; i < 400; ++i) {
-        std::smatch m;
-        const std::string log = leakd::hil::read_text(d.log);
-        if (std::regex_search(log, m, re)) return std::stoi(m[1]);
-        std::this_thread::sleep_for(std::chrono::milliseconds(25));
-    }
-    return 0;
-}
-
 /// mbpoll, once (-1), PDU addresses (-0), against leakd's unit 1; `values` to write.
 Result mbpoll(int port, const std::string& args, const std::string& values = "") {
     return sh("mbpoll -m tcp -a 1 -0 -1 -p " + std::to_string(port) + " " + args + " 127.0.0.1 " +
@@ -97,7 +85,7 @@ TEST(ModbusClients, ReadDuringAValveTestAckThroughACoilAndAWriteRefused) {
                                      "--set", "modbus.allow_commands=true", "--set",
                                      "modbus.allow_from=[127.0.0.2]", "--set",
                                      "modbus.allow_valve_tests=true"}});
-    const int port = modbus_port(d);
+    const int port = leakd::hil::logged_modbus_port(d);
     ASSERT_GT(port, 0) << leakd::hil::read_text(d.log);
     ASSERT_EQ(d.ctl("watch --until MONITORING --max-time 60").code, 0);
 
@@ -224,7 +212,7 @@ TEST(ModbusClients, OffByDefaultAndCommandsOffUnlessAllowed) {
     Leakd d(dir2, LeakdArgs{.scenario = "operator-valve-test.yaml",
                             .extra = {"--set", "modbus.enabled=true", "--set", "modbus.port=0",
                                       "--set", "modbus.allow_from=[127.0.0.0/8]"}});
-    const int port = modbus_port(d);
+    const int port = leakd::hil::logged_modbus_port(d);
     ASSERT_GT(port, 0);
     ASSERT_EQ(d.ctl("watch --until MONITORING --max-time 60").code, 0);
     EXPECT_EQ(pymodbus(port, "read")["state"], "MONITORING");
@@ -253,7 +241,7 @@ TEST(ModbusClients, AReloadAppliesTheAllowKeysAtOnce) {
     };
     write("  allow_commands: false\n  allow_from: [127.0.0.0/8]\n");
     Leakd d(dir, LeakdArgs{.config = cfg, .scenario = "operator-valve-test.yaml"});
-    const int port = modbus_port(d);
+    const int port = leakd::hil::logged_modbus_port(d);
     ASSERT_GT(port, 0) << leakd::hil::read_text(d.log);
     ASSERT_EQ(d.ctl("watch --until MONITORING --max-time 60").code, 0);
     auto applied = [&](std::size_t count) {

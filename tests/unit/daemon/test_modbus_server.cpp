@@ -4,12 +4,10 @@
 // one that never reads, a thousand that connect and go — stalls the others
 // (docs/scada.md "Robustness").
 
-#include <arpa/inet.h>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <modbus/modbus.h>
-#include <netinet/in.h>
 #include <poll.h>
 #include <string>
 #include <sys/socket.h>
@@ -21,6 +19,9 @@
 
 #include "leakd/daemon/modbus_server.hpp"
 #include "leakd/daemon/recorder.hpp"
+#include "tcp_connect.hpp"
+
+using leakd::test::tcp_connect_loopback;
 
 namespace {
 
@@ -71,22 +72,6 @@ struct MbClient {
         return modbus_read_input_registers(ctx, map::state, 1, &r) == 1 ? r : -1;
     }
 };
-
-/// A raw TCP connection to the server; `rcvbuf` > 0: its receive buffer, set before the
-/// connection so that the window stays that small.
-int raw_connect(int port, int rcvbuf = 0) {
-    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-    if (rcvbuf > 0) ::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_port = htons(static_cast<std::uint16_t>(port));
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-        ::close(fd);
-        return -1;
-    }
-    return fd;
-}
 
 /// True when the server closed the connection within `timeout_s` (whatever it sent first).
 bool closed_by_server(int fd, double timeout_s) {
@@ -265,26 +250,26 @@ TEST(ModbusServer, GarbageAndACutHeaderStallNobody) {
     MbClient good(server.port());
     ASSERT_NE(good.ctx, nullptr);
 
-    const int http = raw_connect(server.port());
+    const int http = tcp_connect_loopback(server.port());
     const std::string get = "GET / HTTP/1.1\r\nHost: x\r\n\r\n";
     ASSERT_EQ(::send(http, get.data(), get.size(), 0), static_cast<ssize_t>(get.size()));
     EXPECT_TRUE(closed_by_server(http, 2.0)) << "not Modbus TCP: closed";
     ::close(http);
 
     // A frame whose length is out of range, and one that announces more than it sends.
-    const int bad_len = raw_connect(server.port());
+    const int bad_len = tcp_connect_loopback(server.port());
     const unsigned char too_long[] = {0, 1, 0, 0, 0x10, 0x00, 1, 4};
     ::send(bad_len, too_long, sizeof too_long, 0);
     EXPECT_TRUE(closed_by_server(bad_len, 2.0));
     ::close(bad_len);
 
-    const int cut = raw_connect(server.port());
+    const int cut = tcp_connect_loopback(server.port());
     const unsigned char header[] = {0, 1, 0};  // an MBAP header cut short
     ::send(cut, header, sizeof header, 0);
     const auto t0 = Clock::now();
     EXPECT_EQ(good.state(), 1);
     EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 0.2);
-    const int half = raw_connect(server.port());
+    const int half = tcp_connect_loopback(server.port());
     const unsigned char partial[] = {0, 2, 0, 0, 0, 6, 1, 4, 0};  // 3 of the PDU's 5 bytes
     ::send(half, partial, sizeof partial, 0);
     EXPECT_EQ(good.state(), 1);
@@ -298,7 +283,7 @@ TEST(ModbusServer, GarbageAndACutHeaderStallNobody) {
     EXPECT_EQ(next.state(), 1);
 
     // A PDU of the wrong length for its function: an exception, not a read past the frame.
-    const int shorty = raw_connect(server.port());
+    const int shorty = tcp_connect_loopback(server.port());
     const unsigned char short_read[] = {0, 3, 0, 0, 0, 3, 1, 4, 0};
     ::send(shorty, short_read, sizeof short_read, 0);
     unsigned char rsp[16] = {};
@@ -318,7 +303,7 @@ TEST(ModbusServer, OneClientTooManyIsClosedAtOnce) {
     MbClient a(server.port()), b(server.port());
     ASSERT_EQ(a.state(), 4);
     ASSERT_EQ(b.state(), 4);
-    const int third = raw_connect(server.port());
+    const int third = tcp_connect_loopback(server.port());
     ASSERT_GE(third, 0);
     EXPECT_TRUE(closed_by_server(third, 2.0));
     ::close(third);
@@ -332,7 +317,7 @@ TEST(ModbusServer, AClientThatNeverReadsIsClosedAndTheOthersServed) {
     server.start();
     server.publish(image_with_state(2), leakd::daemon::monotonic_s());
     MbClient good(server.port());
-    const int greedy = raw_connect(server.port(), 4096);
+    const int greedy = tcp_connect_loopback(server.port(), 4096);
     // Requests for 100 registers each (a 209-byte reply), sent and never read.
     const unsigned char req[] = {0, 9, 0, 0, 0, 6, 1, 4, 0, 0, 0, 100};
     const auto end = Clock::now() + std::chrono::seconds(10);
@@ -364,7 +349,7 @@ TEST(ModbusServer, AThousandConnectionsComeAndGo) {
     server.publish(image_with_state(1), leakd::daemon::monotonic_s());
     MbClient good(server.port());
     for (int i = 0; i < 1000; ++i) {
-        const int fd = raw_connect(server.port());
+        const int fd = tcp_connect_loopback(server.port());
         ASSERT_GE(fd, 0) << "connection " << i;
         ::close(fd);
         if (i % 100 == 0) {
