@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -183,6 +184,42 @@ void PrintTo(const Instruments& i, std::ostream* os) {
 const std::vector<std::string> temperature_inputs = {
     "daq.inputs.t_in={channel: 4, at_4ma: 0.0, at_20ma: 50.0}",
     "daq.inputs.t_out={channel: 5, at_4ma: 0.0, at_20ma: 50.0}"};
+
+// level_trend: auto (docs/algorithm.md, "With the temperatures read"): with the temperatures read
+// the law follows the viscosity, the level is held and the interval widened by its slope; the
+// combined variant's positions then meet the targets, where the slope fitted after the alarm
+// follows the heads' noise (3 seeds: 0.66 m / 1.35 m worst mean error against 0.99 m / 1.86 m).
+// Without temperatures auto is the fit, to the bit.
+TEST(WarmingPipe, WithTemperaturesReadTheLevelIsHeldAndWithoutThemFitted) {
+    const char* scenario = "config/scenarios/instruments/combined.yaml";
+    auto worst = [&](const std::vector<std::string>& overrides, bool check) {
+        std::map<std::string, double> w;
+        for (const auto& g : test::groups(test::sweep(test::sim_config(overrides), scenario, 3,
+                                                      {10.0, 42.0, 75.0}, "1%,2%"))) {
+            SCOPED_TRACE(g.leak + " at " + std::to_string(g.position_m) + " m");
+            if (check) {
+                EXPECT_EQ(g.detected(), static_cast<int>(g.runs.size()));
+                EXPECT_EQ(g.covered(), g.isolated());
+            }
+            w[g.leak] = std::max(w[g.leak], g.mean_abs_error());
+        }
+        return w;
+    };
+    auto fitted = temperature_inputs;
+    fitted.emplace_back("detector.learning.level_trend=fit");
+    const auto held = worst(temperature_inputs, true);
+    const auto fit = worst(fitted, false);
+    EXPECT_LE(held.at("2%"), 1.0);
+    EXPECT_LE(held.at("1%"), 2.0);
+    EXPECT_GT(fit.at("2%") - held.at("2%"), 0.15);
+
+    const sim::RunSummary a = test::run(test::sim_config(), scenario, 1);
+    const sim::RunSummary f =
+        test::run(test::sim_config({"detector.learning.level_trend=fit"}), scenario, 1);
+    ASSERT_TRUE(a.position_m.has_value() && f.position_m.has_value());
+    EXPECT_EQ(*a.position_m, *f.position_m);
+    EXPECT_EQ(a.position_ci95_m, f.position_ci95_m);
+}
 
 class RealInstruments : public testing::TestWithParam<Instruments> {};
 

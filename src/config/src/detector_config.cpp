@@ -128,7 +128,8 @@ void load_detector_section(YamlMap d, core::EngineConfig& e) {
                                         {{"off", core::LevelTrend::off},
                                          {"widen", core::LevelTrend::widen},
                                          {"extrapolate", core::LevelTrend::extrapolate},
-                                         {"fit", core::LevelTrend::fit}});
+                                         {"fit", core::LevelTrend::fit},
+                                         {"auto", core::LevelTrend::automatic}});
         e.learning_slope_resolved_sigmas = l->number(
             "level_slope_resolved_sigmas", e.learning_slope_resolved_sigmas, Range::non_negative());
         e.adaptive_threshold = l->boolean("adaptive_threshold", e.adaptive_threshold);

@@ -266,9 +266,8 @@ Estimate Engine::step(const Sample& s) {
                     // slope.
                     const LevelForecast& lf = learnt_.level_forecast;
                     const double dt = std::max(0.0, s.t_s - learnt_.level_time_s);
-                    const bool extrapolate =
-                        config_.learning_level_trend == LevelTrend::extrapolate;
-                    const bool fitted = config_.learning_level_trend == LevelTrend::fit;
+                    const bool extrapolate = level_trend_ == LevelTrend::extrapolate;
+                    const bool fitted = level_trend_ == LevelTrend::fit;
                     // Fitted, the slope's uncertainty is the fit's; the level's at its data
                     // and its random walk since remain.
                     const double var = extrapolate ? lf.variance(dt)
@@ -377,6 +376,13 @@ void Engine::raise_alarm(double t_s) {
     phi_at_alarm_ = detector_.value();
     learnt_ = learner_.state();
     const bool learnt = config_.learning && learnt_.valid;
+    // With the temperatures read, the law follows the viscosity, and the level's slope fitted
+    // after the alarm would mostly follow the heads' noise: the level is held and the interval
+    // widened by its learnt slope instead (docs/algorithm.md, "The level's slope after the
+    // alarm", "With the temperatures read").
+    level_trend_ = config_.learning_level_trend;
+    if (level_trend_ == LevelTrend::automatic)
+        level_trend_ = have_temperature_ ? LevelTrend::widen : LevelTrend::fit;
     // With learning, the friction law fitted to the leak-free data before the leak (the delay
     // line keeps the leak's onset out), evaluated at the recent flow; without, the paper's
     // window (29) and a law through that value.
@@ -427,7 +433,7 @@ void Engine::raise_alarm(double t_s) {
         // resolve is in doubt by no more). The interval also reaches the fit with those slopes
         // (A5), or with the slope doubted as a whole where that is wider (A6: a drift that
         // changes after the data, a warming that stops).
-        if (learnt && config_.learning_level_trend == LevelTrend::fit && learnt_.level > 0.0) {
+        if (learnt && level_trend_ == LevelTrend::fit && learnt_.level > 0.0) {
             const double square = lf.slope * lf.slope;
             const double k2 =
                 config_.learning_slope_resolved_sigmas * config_.learning_slope_resolved_sigmas;

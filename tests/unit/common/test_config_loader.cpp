@@ -129,19 +129,23 @@ TEST(ConfigLoader, BadEnumListsTheChoices) {
                 HasSubstr("'magic' is not one of: exact, linearised, sign_free, steady_state"));
 }
 
-TEST(ConfigLoader, LevelTrendIsAChoiceWithFitByDefault) {
-    EXPECT_EQ(parse_config(with_line("    level_trend: fit[^\n]*", ""), "test.yaml")
+TEST(ConfigLoader, LevelTrendIsAChoiceWithAutoByDefault) {
+    EXPECT_EQ(parse_config(with_line("    level_trend: auto[^\n]*", ""), "test.yaml")
+                  .engine.learning_level_trend,
+              leakd::core::LevelTrend::automatic);
+    EXPECT_EQ(parse_config(with_line("level_trend: auto", "level_trend: fit"), "test.yaml")
                   .engine.learning_level_trend,
               leakd::core::LevelTrend::fit);
-    EXPECT_EQ(parse_config(with_line("level_trend: fit", "level_trend: extrapolate"), "test.yaml")
+    EXPECT_EQ(parse_config(with_line("level_trend: auto", "level_trend: extrapolate"), "test.yaml")
                   .engine.learning_level_trend,
               leakd::core::LevelTrend::extrapolate);
-    EXPECT_EQ(parse_config(with_line("level_trend: fit", "level_trend: widen"), "test.yaml")
+    EXPECT_EQ(parse_config(with_line("level_trend: auto", "level_trend: widen"), "test.yaml")
                   .engine.learning_level_trend,
               leakd::core::LevelTrend::widen);
-    const auto e = error_of(with_line("level_trend: fit", "level_trend: sideways"));
+    const auto e = error_of(with_line("level_trend: auto", "level_trend: sideways"));
     EXPECT_EQ(e.key(), "detector.learning.level_trend");
-    EXPECT_THAT(e.what(), HasSubstr("'sideways' is not one of: off, widen, extrapolate, fit"));
+    EXPECT_THAT(e.what(),
+                HasSubstr("'sideways' is not one of: off, widen, extrapolate, fit, auto"));
 }
 
 TEST(ConfigLoader, TheSlopesResolvedSigmasDefaultToThreeAndAreNotNegative) {

@@ -92,6 +92,9 @@ class Engine {
     /// meters' offset and the flow"). Fed only while split_b_ is not 0.
     SteadyStateIsolator steady_unsplit_;
     double split_b_ = 0.0, split_b_std_ = 0.0;
+    /// The level's trend after this alarm: the configured one, `automatic` resolved at the
+    /// alarm (LevelTrend).
+    LevelTrend level_trend_ = LevelTrend::fit;
     /// Every call that feeds or tunes the isolation goes to both.
     template <class F>
     void each_isolator(F&& f) {

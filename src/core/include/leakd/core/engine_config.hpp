@@ -16,9 +16,10 @@ namespace leakd::core {
 
 enum class InitialFriction { datasheet, swamee_jain };
 /// What a slope of the learnt friction level does after the alarm (docs/algorithm.md, "The
-/// level's drift"): nothing (no trend models), widen the interval only, or also move the level
-/// along it.
-enum class LevelTrend { off, widen, extrapolate, fit };
+/// level's drift"): nothing (no trend models), widen the interval only, also move the level
+/// along it, or fit it with the position; `automatic` fits it unless the water's temperature
+/// is read (its viscosity then moves the law), and widens the interval by it if so.
+enum class LevelTrend { off, widen, extrapolate, fit, automatic };
 
 struct EngineConfig {
     PipeParameters pipe;
@@ -79,7 +80,7 @@ struct EngineConfig {
     double learning_guard_sigmas = 3.5;
     double learning_guard_window_s = 10.0;
     double learning_guard_hold_s = 600.0;
-    LevelTrend learning_level_trend = LevelTrend::fit;  ///< a slope of the law's level
+    LevelTrend learning_level_trend = LevelTrend::automatic;  ///< a slope of the law's level
     /// With `fit`: a learnt slope this many of its standard errors from none is resolved, and
     /// the prior's doubt of it saturates there (docs/algorithm.md, "The level's slope after the
     /// alarm"); 0: the slope's square alone.

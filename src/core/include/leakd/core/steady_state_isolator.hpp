@@ -12,9 +12,9 @@
 // carries the noise of the mean only. So operating-point changes after the alarm are more
 // segments. Its uncertainty combines the noise (batch means, Student's t), the friction law's
 // level and the meters' learnt offset.
-// With a slope prior (learning.level_trend: fit, the default), the level's drift after the
-// alarm is fitted with z from the batch means instead (docs/algorithm.md, "The level's slope
-// after the alarm", (A1)–(A4)): the water warms, the level moves, and z would follow it.
+// With a slope prior (learning.level_trend: fit, or auto without temperatures), the level's drift
+// after the alarm is fitted with z from the batch means instead (docs/algorithm.md, "The level's
+// slope after the alarm", (A1)–(A4)): the water warms, the level moves, and z would follow it.
 // Allocation-free.
 
 #include <algorithm>
