@@ -42,6 +42,7 @@ detector:
     balance_guard_sigmas: 3.5 # a step of the balance beyond 3.5 std of its 10 s mean is held from the learning (a leak not yet found)
     balance_guard_window_s: 10.0
     balance_guard_hold_s: 600.0 # ... for at most this long: then it is the meters'
+    balance_confirms_alarm: true # no alarm while the balance is below its leak-free mean (a leak loses water)
     level_trend: auto         # the friction level's slope after the alarm fitted with the position, the learnt slope its prior; with the temperatures read, the level held and the interval widened by it
     level_slope_resolved_sigmas: 3 # a learnt slope 3 standard errors from none is real: the prior doubts it by no more
     adaptive_threshold: true  # a = min(floor, mean(Phi) - k std(Phi)): guideline 1 on line

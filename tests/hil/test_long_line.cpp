@@ -20,41 +20,36 @@ using namespace leakd;
 
 namespace {
 
-TEST(LongLine, OneAndTwoPercentLeaksWithinOnePercentOfTheLength) {
-    const common::Config config =
-        common::load_config(std::string(LEAKD_SOURCE_DIR) + "/config/examples/long-line-sim.yaml");
-    const core::DerivedPipe d = core::validate(config.engine);
-    EXPECT_EQ(d.reaches, 25);
-    EXPECT_EQ(d.substeps, 3);
-    const auto results = test::sweep(config, "config/examples/scenarios/long-line.yaml", 3,
-                                     {1000.0, 5000.0, 9000.0}, "1%,2%");
-    for (const auto& g : test::groups(results)) {
-        SCOPED_TRACE(g.leak + " at " + std::to_string(g.position_m) + " m");
-        EXPECT_EQ(g.false_alarms(), 0);
-        EXPECT_EQ(g.detected(), static_cast<int>(g.runs.size()));
-        EXPECT_LE(g.max_delay(), g.leak == "2%" ? 90.0 : 180.0);
-        EXPECT_LE(g.mean_abs_error(), 100.0);
-        EXPECT_EQ(g.covered(), g.isolated());
-    }
-}
-
 common::Config long_line() {
     return common::load_config(std::string(LEAKD_SOURCE_DIR) +
                                "/config/examples/long-line-sim.yaml");
 }
 
-TEST(LongLine, ScadaInstrumentsAndCoolingWaterAreFoundAndCovered) {
-    const auto results =
-        test::sweep(long_line(), "config/examples/scenarios/long-line-instruments.yaml", 3,
-                    {1000.0, 5000.0, 9000.0}, "1%,2%");
+/// 3 seeds of 1 % and 2 % leaks at 1, 5 and 9 km of `scenario`: each found within 180 s and 90 s,
+/// none before its onset, every interval covering its leak, and each group's mean |error| within
+/// the leak's bound (m).
+void expect_found_and_covered(const std::string& scenario, double bound_1pct_m,
+                              double bound_2pct_m) {
+    const auto results = test::sweep(long_line(), scenario, 3, {1000.0, 5000.0, 9000.0}, "1%,2%");
     for (const auto& g : test::groups(results)) {
         SCOPED_TRACE(g.leak + " at " + std::to_string(g.position_m) + " m");
         EXPECT_EQ(g.false_alarms(), 0);
         EXPECT_EQ(g.detected(), static_cast<int>(g.runs.size()));
         EXPECT_LE(g.max_delay(), g.leak == "2%" ? 90.0 : 180.0);
-        EXPECT_LE(g.mean_abs_error(), g.leak == "2%" ? 150.0 : 300.0);
+        EXPECT_LE(g.mean_abs_error(), g.leak == "2%" ? bound_2pct_m : bound_1pct_m);
         EXPECT_EQ(g.covered(), g.isolated());
     }
+}
+
+TEST(LongLine, OneAndTwoPercentLeaksWithinOnePercentOfTheLength) {
+    const core::DerivedPipe d = core::validate(long_line().engine);
+    EXPECT_EQ(d.reaches, 25);
+    EXPECT_EQ(d.substeps, 3);
+    expect_found_and_covered("config/examples/scenarios/long-line.yaml", 100.0, 100.0);
+}
+
+TEST(LongLine, ScadaInstrumentsAndCoolingWaterAreFoundAndCovered) {
+    expect_found_and_covered("config/examples/scenarios/long-line-instruments.yaml", 300.0, 150.0);
 }
 
 // Six leak-free hours of those instruments, the water cooling and warming again: no alarm, and

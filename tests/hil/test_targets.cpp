@@ -370,4 +370,31 @@ INSTANTIATE_TEST_SUITE_P(Bench, ImposedOnRealData,
                                          RealRecording{"run2-2pumps.csv", std::nullopt},
                                          RealRecording{"run4-4pumps.csv", 770.0}));
 
+// Run 4 at 397.8 s: the outlet meter spikes to 15 L/s (flagged, bridged) while both heads surge,
+// and the observer's answer to the surge takes Φ past the learnt threshold for about 5 s. The
+// balance is below its leak-free mean meanwhile, so it is no leak (docs/algorithm.md, "The
+// balance confirms the alarm"); without that check it was a false alarm at 513.3 s, 87 s before
+// the leak, which then went unreported (20 seeds of the real rows: 15 such cases, all this one).
+TEST(Bench, AnOutletMeterSpikeWithTheHeadsSurgingIsNoLeak) {
+    sim::ImposeOptions o;
+    o.recording = test::source_path("tests/data/whut-bench/run4-4pumps.csv");
+    o.to_s = 770.0;
+    o.loop = true;
+    const auto first_alarm = [&](const common::Config& config) {
+        const plant::Scenario scenario =
+            test::scenario(config, "config/scenarios/experiment1.yaml");
+        const sim::Imposer imposer(config, scenario, "", o);
+        const sim::RunSummary s =
+            sim::run_imposed(config, imposer.impose(imposer.scenario(), 654.5), {});
+        return s.alarm_times_s.empty() ? -1.0 : s.alarm_times_s.front();
+    };
+    const double confirmed = first_alarm(test::sim_config());
+    EXPECT_GE(confirmed, 600.0) << "a false alarm";
+    // Found 32 s after its onset: run 4's learnt threshold is wide (its spikes are in Φ's
+    // statistics), so the leak opening over 30 s reaches it late.
+    EXPECT_LE(confirmed, 640.0) << "the 2 % leak at 600 s not found within 40 s";
+    EXPECT_NEAR(first_alarm(test::sim_config({"detector.learning.balance_confirms_alarm=false"})),
+                513.3, 1.0);
+}
+
 }  // namespace

@@ -123,6 +123,8 @@ void load_detector_section(YamlMap d, core::EngineConfig& e) {
             l->number("balance_guard_window_s", e.learning_guard_window_s, Range::positive());
         e.learning_guard_hold_s =
             l->number("balance_guard_hold_s", e.learning_guard_hold_s, Range::non_negative());
+        e.learning_balance_confirms_alarm =
+            l->boolean("balance_confirms_alarm", e.learning_balance_confirms_alarm);
         e.learning_level_trend =
             l->choice<core::LevelTrend>("level_trend", e.learning_level_trend,
                                         {{"off", core::LevelTrend::off},

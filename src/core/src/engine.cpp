@@ -250,7 +250,12 @@ Estimate Engine::step(const Sample& s) {
                 break;
             case EngineState::monitoring:
                 // No decision from a bridged sample: Φ has it, the next good sample decides.
-                if (phi < threshold_ && !bridged) {
+                // A leak loses water: a Φ the balance contradicts (below its leak-free mean)
+                // is a transient's, not a leak's (docs/algorithm.md, "The balance confirms
+                // the alarm"). Not before the guard has engaged.
+                if (phi < threshold_ && !bridged &&
+                    !(config_.learning && config_.learning_balance_confirms_alarm &&
+                      learner_.balance_sigmas() < 0.0)) {
                     raise_alarm(s.t_s);
                     e.events |= event::alarm;
                 }

@@ -159,6 +159,7 @@ void LeakFreeLearner::watch(const LearnerInput& in) {
     // they reach the statistics.
     GuardMark& mark = guard_line_[head_];
     mark = {};
+    guard_z_ = std::numeric_limits<double>::quiet_NaN();
     if (!(p_.guard_sigmas > 0.0) || !offset_valid()) return;
     const double q = 0.5 * (in.q_in + in.q_out);
     const OffsetAtFlow at = offset_at_flow(q);
@@ -181,6 +182,7 @@ void LeakFreeLearner::watch(const LearnerInput& in) {
                      1e-9 * std::abs(q));
         // On beyond guard_sigmas, off within half of it: a step hovering about the limit
         // does not slip in.
+        guard_z_ = (guard_mean_ - guard_spread_.mean()) / sd;
         const double dev = std::abs(guard_mean_ - guard_spread_.mean());
         const bool off = dev > (guard_on_ ? 0.5 : 1.0) * p_.guard_sigmas * sd;
         guard_since_calm_ = dev <= 0.5 * p_.guard_sigmas * sd ? 0 : guard_since_calm_ + 1;
@@ -239,6 +241,7 @@ void LeakFreeLearner::flush_delay() {
     head_ = filled_ = 0;
     guard_n_ = 0;
     guard_since_calm_ = 0;
+    guard_z_ = std::numeric_limits<double>::quiet_NaN();
     level_.interrupt();
     offset_drift_.interrupt();
 }

@@ -186,6 +186,21 @@ TEST(ConfigLoader, TheBalanceGuardsKeysAndTheirRanges) {
     EXPECT_EQ(e.key(), "detector.learning.balance_guard_window_s");
 }
 
+TEST(ConfigLoader, TheBalanceConfirmsTheAlarmByDefault) {
+    EXPECT_TRUE(parse_config(prototype_text(), "test.yaml").engine.learning_balance_confirms_alarm);
+    EXPECT_TRUE(parse_config(with_line("    balance_confirms_alarm: [^\n]*", ""), "test.yaml")
+                    .engine.learning_balance_confirms_alarm);
+    EXPECT_FALSE(
+        parse_config(with_line("balance_confirms_alarm: true", "balance_confirms_alarm: false"),
+                     "test.yaml")
+            .engine.learning_balance_confirms_alarm);
+    const std::string bad =
+        with_line("balance_confirms_alarm: true", "balance_confirms_alarm: sometimes");
+    const auto e = error_of(bad);
+    EXPECT_EQ(e.key(), "detector.learning.balance_confirms_alarm");
+    EXPECT_EQ(e.where().line, line_of(bad, "balance_confirms_alarm: sometimes"));
+}
+
 TEST(ConfigLoader, TheOffsetsSplitAfterTheAlarmIsOnByDefault) {
     EXPECT_TRUE(parse_config(prototype_text(), "test.yaml").engine.learning_offset_split);
     EXPECT_TRUE(parse_config(with_line("    flow_offset_split: [^\n]*", ""), "test.yaml")

@@ -499,8 +499,8 @@ TEST(LeakFreeLearner, WithoutAPriorTheOffsetIsOneNumber) {
 }
 
 /// docs/algorithm.md, "A step in the balance": 60 s of a steady balance with white noise on
-/// the difference, then a step of `step` m³/s for `after_s`; the learner's state then.
-core::LearntState after_a_balance_step(double guard_sigmas, double step, double after_s) {
+/// the difference, then a step of `step` m³/s for `after_s`; the learner then.
+core::LeakFreeLearner balance_stepped(double guard_sigmas, double step, double after_s) {
     core::LearnerParams lp = slow_learner_params();
     lp.guard_sigmas = guard_sigmas;
     lp.guard_window_s = 1.0;
@@ -517,7 +517,25 @@ core::LearntState after_a_balance_step(double guard_sigmas, double step, double 
         in.t_s = 0.1 * k;
         l.add(in, f.det);
     }
-    return l.state();
+    return l;
+}
+
+core::LearntState after_a_balance_step(double guard_sigmas, double step, double after_s) {
+    return balance_stepped(guard_sigmas, step, after_s).state();
+}
+
+TEST(LeakFreeLearner, TheBalanceIsMeasuredInItsSpreadsWithALossPositive) {
+    // docs/algorithm.md, "The balance confirms the alarm". The 1 s window's spread is 2.2e-8
+    // m³/s (ABalanceStepIsHeldFromTheStatisticsUntilItsHoldEnds): 3 s after a step of ±1e-6
+    // (Qin − Qout up: a loss) the window is 43 of them off, its sign the step's; the spread
+    // learnt from the minute before is a little wider (36 and 38 of it here).
+    EXPECT_GT(balance_stepped(3.5, 1e-6, 3.0).balance_sigmas(), 30.0);
+    EXPECT_LT(balance_stepped(3.5, -1e-6, 3.0).balance_sigmas(), -30.0);
+    // Without a step, within the noise.
+    EXPECT_LT(std::abs(balance_stepped(3.5, 0.0, 3.0).balance_sigmas()), 4.0);
+    // Without the guard, or before it has twenty windows of spread, nothing.
+    EXPECT_TRUE(std::isnan(balance_stepped(0.0, 1e-6, 3.0).balance_sigmas()));
+    EXPECT_TRUE(std::isnan(balance_stepped(3.5, 0.0, -55.0).balance_sigmas()));
 }
 
 TEST(LeakFreeLearner, ABalanceStepIsHeldFromTheStatisticsUntilItsHoldEnds) {

@@ -80,6 +80,9 @@ struct EngineConfig {
     double learning_guard_sigmas = 3.5;
     double learning_guard_window_s = 10.0;
     double learning_guard_hold_s = 600.0;
+    /// Φ's alarm needs the balance to show a loss: the guard's window at or above its learnt
+    /// leak-free mean (docs/algorithm.md, "The balance confirms the alarm"); needs the guard.
+    bool learning_balance_confirms_alarm = true;
     LevelTrend learning_level_trend = LevelTrend::automatic;  ///< a slope of the law's level
     /// With `fit`: a learnt slope this many of its standard errors from none is resolved, and
     /// the prior's doubt of it saturates there (docs/algorithm.md, "The level's slope after the

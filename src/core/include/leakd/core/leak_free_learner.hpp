@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "leakd/core/cross_correlation_detector.hpp"
@@ -173,6 +174,10 @@ class LeakFreeLearner {
 
     /// The statistics now (they lag the data by the delay).
     [[nodiscard]] LearntState state() const;
+    /// The balance guard's window now, signed, in its leak-free spreads off their mean (a
+    /// loss positive); NaN while the guard is not engaged (docs/algorithm.md, "The balance
+    /// confirms the alarm").
+    [[nodiscard]] double balance_sigmas() const { return guard_z_; }
 
   private:
     LearnerParams p_;
@@ -226,6 +231,7 @@ class LeakFreeLearner {
     std::size_t guard_n_ = 0;
     EwStat guard_spread_;
     bool guard_on_ = false, guard_disarmed_ = false;
+    double guard_z_ = std::numeric_limits<double>::quiet_NaN();  ///< balance_sigmas()
     double guard_since_s_ = 0.0;
     /// Live samples since the balance's window was last within the guard's release level
     /// (guard_sigmas/2 spreads): where a step that crosses the guard later began.
