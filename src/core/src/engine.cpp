@@ -32,7 +32,7 @@ Engine::Engine(const EngineConfig& config)
            config.pipe.length_m, config.learning_correlation_s,
            config.learning_level_trend != LevelTrend::off, config.learning_offset_flow_slope_max,
            config.learning_guard_sigmas, config.learning_guard_window_s,
-           config.learning_guard_hold_s}),
+           config.learning_guard_hold_s, config.learning_balance_confirms_alarm}),
       steadiness_({.sample_period_s = config.sample_period_s,
                    .block_s = config.steadiness_block_s,
                    .sigmas = config.steadiness_sigmas,

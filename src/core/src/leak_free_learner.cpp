@@ -77,7 +77,11 @@ void LeakFreeLearner::add(const LearnerInput& in, const SteadinessDetector& stea
     if (steady && mark.window_valid)
         guard_spread_.add(mark.window,
                           std::max(weight_, 1.0 / static_cast<double>(guard_spread_.count() + 1)));
-    if (offset_valid() && x.phi_usable && at_x.known) {
+    // With the balance confirming the alarm, a Φ the balance contradicts raises none, and is
+    // no part of the leak-free Φ an alarm is told from: on the real run 4 an outlet meter's
+    // spikes widened the threshold (docs/algorithm.md, "The balance confirms the alarm").
+    if (offset_valid() && x.phi_usable && at_x.known &&
+        !(p_.phi_where_balance_confirms && mark.z < 0.0)) {
         const double phi = x.has_moments ? CrossCorrelationDetector::offset_corrected(
                                                x.moments, at_x.value - x.offset_applied)
                                          : x.phi;
@@ -209,6 +213,7 @@ void LeakFreeLearner::watch(const LearnerInput& in) {
         }
     }
     mark.held = guard_on_;
+    mark.z = guard_z_;
 }
 
 double LeakFreeLearner::offset_std_now() const {

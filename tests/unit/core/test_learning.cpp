@@ -559,6 +559,39 @@ TEST(LeakFreeLearner, ABalanceStepIsHeldFromTheStatisticsUntilItsHoldEnds) {
     EXPECT_NEAR(small.flow_offset, after_a_balance_step(0.0, 3.3e-8, 25.0).flow_offset, 1e-15);
 }
 
+/// 60 s of a steady balance (noise 1e-7 m³/s) with Φ = −1e-11, then 10 s of it moved by
+/// `shift` (within the guard) with Φ = −1e-9, then 10 s as before: Φ's learnt spread.
+double phi_std_after_an_excursion(bool confirms, double shift) {
+    core::LearnerParams lp = slow_learner_params();
+    lp.guard_sigmas = 3.5;
+    lp.guard_window_s = 1.0;
+    lp.phi_where_balance_confirms = confirms;
+    core::LeakFreeLearner l(lp);
+    SteadyFeed f;
+    std::mt19937_64 rng(11);
+    std::normal_distribution<double> noise(0.0, 1e-7);
+    const double q = 0.0046, d0 = 1e-5;
+    for (int k = 0; k < 800; ++k) {
+        const bool excursion = k >= 600 && k < 700;
+        const double d = d0 + (excursion ? shift : 0.0) + noise(rng);
+        auto in = f.in(q + d / 2, q - d / 2, 5.0, 2.0, 0.02, excursion ? -1e-9 : -1e-11);
+        in.t_s = 0.1 * k;
+        l.add(in, f.det);
+    }
+    EXPECT_FALSE(l.state().guarded);
+    return l.state().phi_std;
+}
+
+TEST(LeakFreeLearner, WithTheBalanceConfirmingAPhiItContradictsIsNotLearnt) {
+    // docs/algorithm.md, "The balance confirms the alarm". The balance 2 window spreads
+    // (4.4e-8 m³/s) below its mean: that Φ could raise no alarm, and is not learnt; without
+    // the check it is. 2 spreads above, it is learnt either way.
+    const double below = phi_std_after_an_excursion(true, -4.4e-8);
+    EXPECT_LT(below, 1e-11);
+    EXPECT_GT(phi_std_after_an_excursion(false, -4.4e-8), 1e-10);
+    EXPECT_GT(phi_std_after_an_excursion(true, 4.4e-8), 1e-10);
+}
+
 TEST(LeakFreeLearner, AHeldTransientsPhiIsNotLearntEither) {
     // The step is a transient for the steadiness detector's 10 s hold-off (a leak's opening is
     // one): held, its Φ is not learnt, from the crossing to the end of the hold; without the

@@ -59,6 +59,11 @@ struct LearnerParams {
     double guard_sigmas = 0.0;
     double guard_window_s = 10.0;
     double guard_hold_s = 600.0;
+    /// The alarm needs the balance at or above its leak-free mean (EngineConfig::
+    /// learning_balance_confirms_alarm): Φ's statistics are then those of the samples an alarm
+    /// could come from, the guard's window not below its mean (docs/algorithm.md, "The balance
+    /// confirms the alarm").
+    bool phi_where_balance_confirms = false;
 };
 
 /// One sample as the learner sees it.
@@ -188,6 +193,7 @@ class LeakFreeLearner {
     /// whether it is held back from the statistics.
     struct GuardMark {
         double window = 0.0;
+        double z = std::numeric_limits<double>::quiet_NaN();
         bool window_valid = false, held = false;
     };
     std::vector<GuardMark> guard_line_;
