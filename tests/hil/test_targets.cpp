@@ -371,17 +371,19 @@ INSTANTIATE_TEST_SUITE_P(Bench, ImposedOnRealData,
                                          RealRecording{"run2-2pumps.csv", std::nullopt},
                                          RealRecording{"run4-4pumps.csv", 770.0}));
 
-/// The first alarm on run 4 (cut at 770 s, looped) shifted by shift_s, experiment 1's leak
-/// resized to leak_m3s if given; −1 without one.
-double first_alarm_on_run4(const common::Config& config, double shift_s,
-                           std::optional<double> leak_m3s = std::nullopt) {
+/// Run 4 as the accuracy report imposes on it: cut at 770 s, looped.
+sim::ImposeOptions run4() {
     sim::ImposeOptions o;
     o.recording = test::source_path("tests/data/whut-bench/run4-4pumps.csv");
     o.to_s = 770.0;
     o.loop = true;
-    plant::Scenario scenario = test::scenario(config, "config/scenarios/experiment1.yaml");
-    if (leak_m3s) scenario.leaks.front().flow_m3s = *leak_m3s;
-    const sim::Imposer imposer(config, scenario, "", o);
+    return o;
+}
+
+/// The first alarm on run4() shifted by shift_s with experiment 1's leak; −1 without one.
+double first_alarm_on_run4(const common::Config& config, double shift_s) {
+    const plant::Scenario scenario = test::scenario(config, "config/scenarios/experiment1.yaml");
+    const sim::Imposer imposer(config, scenario, "", run4());
     const sim::RunSummary s =
         sim::run_imposed(config, imposer.impose(imposer.scenario(), shift_s), {});
     return s.alarm_times_s.empty() ? -1.0 : s.alarm_times_s.front();
@@ -393,13 +395,11 @@ double first_alarm_on_run4(const common::Config& config, double shift_s,
 // balance confirms the alarm"); without that check it was a false alarm at 513.3 s, 87 s before
 // the leak, which then went unreported (20 seeds of the real rows: 15 such cases, all this one).
 TEST(Bench, AnOutletMeterSpikeWithTheHeadsSurgingIsNoLeak) {
-    const auto first_alarm = [](const common::Config& config) {
-        return first_alarm_on_run4(config, 654.5);
-    };
-    const double confirmed = first_alarm(test::sim_config());
+    const double confirmed = first_alarm_on_run4(test::sim_config(), 654.5);
     EXPECT_GE(confirmed, 600.0) << "a false alarm";
     EXPECT_LE(confirmed, 640.0) << "the 2 % leak at 600 s not found within 40 s";
-    EXPECT_NEAR(first_alarm(test::sim_config({"detector.learning.balance_confirms_alarm=false"})),
+    EXPECT_NEAR(first_alarm_on_run4(
+                    test::sim_config({"detector.learning.balance_confirms_alarm=false"}), 654.5),
                 513.3, 1.0);
 }
 
@@ -408,15 +408,11 @@ TEST(Bench, AnOutletMeterSpikeWithTheHeadsSurgingIsNoLeak) {
 // 60 s or never. With the Φ the balance contradicts not learnt, two of them within 60 s
 // (docs/algorithm.md, "The balance confirms the alarm").
 TEST(Bench, Run4sSpikesHideFewerOnePercentLeaks) {
-    sim::ImposeOptions o;
-    o.recording = test::source_path("tests/data/whut-bench/run4-4pumps.csv");
-    o.to_s = 770.0;
-    o.loop = true;
     // Cases found within 60 s, and cases with a false alarm.
-    const auto count = [&](const common::Config& config) {
+    const auto count = [](const common::Config& config) {
         std::pair<int, int> n{0, 0};
         for (const auto& r :
-             test::sweep(config, "config/scenarios/experiment1.yaml", 20, {20.0}, "1%", o)) {
+             test::sweep(config, "config/scenarios/experiment1.yaml", 20, {20.0}, "1%", run4())) {
             if (r.summary.detection_delay_s && *r.summary.detection_delay_s <= 60.0) ++n.first;
             if (r.summary.false_alarms > 0) ++n.second;
         }

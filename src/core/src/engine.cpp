@@ -252,10 +252,9 @@ Estimate Engine::step(const Sample& s) {
                 // No decision from a bridged sample: Φ has it, the next good sample decides.
                 // A leak loses water: a Φ the balance contradicts (below its leak-free mean)
                 // is a transient's, not a leak's (docs/algorithm.md, "The balance confirms
-                // the alarm"). Not before the guard has engaged.
-                if (phi < threshold_ && !bridged &&
-                    !(config_.learning && config_.learning_balance_confirms_alarm &&
-                      learner_.balance_sigmas() < 0.0)) {
+                // the alarm"). Not before the guard has engaged, nor without learning (the
+                // learner then sees no sample).
+                if (phi < threshold_ && !bridged && !learner_.balance_contradicts_a_leak()) {
                     raise_alarm(s.t_s);
                     e.events |= event::alarm;
                 }

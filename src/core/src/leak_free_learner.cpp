@@ -80,8 +80,7 @@ void LeakFreeLearner::add(const LearnerInput& in, const SteadinessDetector& stea
     // With the balance confirming the alarm, a Φ the balance contradicts raises none, and is
     // no part of the leak-free Φ an alarm is told from: on the real run 4 an outlet meter's
     // spikes widened the threshold (docs/algorithm.md, "The balance confirms the alarm").
-    if (offset_valid() && x.phi_usable && at_x.known &&
-        !(p_.phi_where_balance_confirms && mark.z < 0.0)) {
+    if (offset_valid() && x.phi_usable && at_x.known && !mark.contradicts) {
         const double phi = x.has_moments ? CrossCorrelationDetector::offset_corrected(
                                                x.moments, at_x.value - x.offset_applied)
                                          : x.phi;
@@ -213,7 +212,7 @@ void LeakFreeLearner::watch(const LearnerInput& in) {
         }
     }
     mark.held = guard_on_;
-    mark.z = guard_z_;
+    mark.contradicts = contradicts(guard_z_);
 }
 
 double LeakFreeLearner::offset_std_now() const {

@@ -565,7 +565,7 @@ double phi_std_after_an_excursion(bool confirms, double shift) {
     core::LearnerParams lp = slow_learner_params();
     lp.guard_sigmas = 3.5;
     lp.guard_window_s = 1.0;
-    lp.phi_where_balance_confirms = confirms;
+    lp.balance_confirms_alarm = confirms;
     core::LeakFreeLearner l(lp);
     SteadyFeed f;
     std::mt19937_64 rng(11);

@@ -63,7 +63,7 @@ struct LearnerParams {
     /// learning_balance_confirms_alarm): Φ's statistics are then those of the samples an alarm
     /// could come from, the guard's window not below its mean (docs/algorithm.md, "The balance
     /// confirms the alarm").
-    bool phi_where_balance_confirms = false;
+    bool balance_confirms_alarm = false;
 };
 
 /// One sample as the learner sees it.
@@ -183,6 +183,9 @@ class LeakFreeLearner {
     /// loss positive); NaN while the guard is not engaged (docs/algorithm.md, "The balance
     /// confirms the alarm").
     [[nodiscard]] double balance_sigmas() const { return guard_z_; }
+    /// With balance_confirms_alarm: the balance now contradicts a leak (below its leak-free
+    /// mean), so Φ raises no alarm and is not learnt.
+    [[nodiscard]] bool balance_contradicts_a_leak() const { return contradicts(guard_z_); }
 
   private:
     LearnerParams p_;
@@ -193,8 +196,8 @@ class LeakFreeLearner {
     /// whether it is held back from the statistics.
     struct GuardMark {
         double window = 0.0;
-        double z = std::numeric_limits<double>::quiet_NaN();
         bool window_valid = false, held = false;
+        bool contradicts = false;  ///< balance_contradicts_a_leak() at the live sample
     };
     std::vector<GuardMark> guard_line_;
     std::size_t head_ = 0, filled_ = 0;
@@ -238,6 +241,7 @@ class LeakFreeLearner {
     EwStat guard_spread_;
     bool guard_on_ = false, guard_disarmed_ = false;
     double guard_z_ = std::numeric_limits<double>::quiet_NaN();  ///< balance_sigmas()
+    [[nodiscard]] bool contradicts(double z) const { return p_.balance_confirms_alarm && z < 0.0; }
     double guard_since_s_ = 0.0;
     /// Live samples since the balance's window was last within the guard's release level
     /// (guard_sigmas/2 spreads): where a step that crosses the guard later began.
