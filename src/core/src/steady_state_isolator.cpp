@@ -289,10 +289,16 @@ double SteadyStateIsolator::ci95() const {
     // The half-width about a position zf whose random part (noise, and the slope's when
     // fitted) is `random`.
     auto half_about = [&](double zf, double random) {
-        // The offset δ: dz/dδ = (z − Z/2)/Q_L, with Q_L the offset-corrected leak flow.
-        const double offset = std::abs(q_leak) > 0.0 ? std::abs(zf - 0.5 * p_.length_m) /
-                                                           std::abs(q_leak) * offset_std_
-                                                     : 0.0;
+        // The offset δ: an error e of it in the inlet meter moves z by −z·e/Q_L, in the outlet
+        // meter by (Z − z)·e/Q_L (Q_L the offset-corrected leak flow), and the data do not say
+        // which meter drifted. The even split the position uses is the mean over a share α of
+        // the inlet's, uniform on [0, 1]; the interval takes its RMS,
+        // √(((Z − z)³ + z³)/(3Z))·e/Q_L, not the split's |z − Z/2|·e/Q_L, which is 0 at mid-pipe
+        // (docs/algorithm.md, "Which meter the offset's error is in").
+        const double length = p_.length_m, zc = std::clamp(zf, 0.0, length);
+        const double up = length - zc;
+        const double dz_de = std::sqrt((up * up * up + zc * zc * zc) / (3.0 * length));
+        const double offset = std::abs(q_leak) > 0.0 ? dz_de / std::abs(q_leak) * offset_std_ : 0.0;
         return std::sqrt(random + tl * tl * law * law + to * to * offset * offset +
                          1.96 * 1.96 * heads * heads);
     };

@@ -282,6 +282,47 @@ TEST(SteadyStateIsolator, ConfidenceIntervalShrinksWithData) {
     EXPECT_LE(ci_long, 1.96 * law_part * 1.1);
 }
 
+TEST(SteadyStateIsolator, TheOffsetsPartCountsAnErrorInEitherMeter) {
+    // A leak's exact steady state, no noise, the offset known to σ_δ = 1e-5 m³/s (10 % of the
+    // leak) and nothing else uncertain: the half-width is 1.96·√(((Z − z)³ + z³)/(3Z))·σ_δ/Q_L.
+    const FrictionLaw law = swamee_jain_law();
+    const double leak = 1e-4, sd = 1e-5;
+    for (const double z : {10.0, 42.5, 75.0}) {
+        const Profile p = leaking(law, z, 0.0049, leak, 4.8);
+        // Where a meter's error e moves the position: read by the isolator as it is.
+        auto position = [&](double e_in, double e_out) {
+            Isolation i;
+            i.warm(p, 840);
+            i.iso.start(law, 0.0, 0.0, sd);
+            for (int k = 0; k < 500; ++k)
+                i.add(p.q_in + e_in, p.q_out - e_out, p.h_in, p.h_out);
+            return std::pair{i.iso.position(), i.iso.ci95()};
+        };
+        const auto [z0, ci] = position(0.0, 0.0);
+        ASSERT_NEAR(z0, z, 1e-6);
+        const double rms = std::sqrt((std::pow(85.0 - z, 3) + std::pow(z, 3)) / (3.0 * 85.0));
+        EXPECT_NEAR(ci, 1.96 * rms * sd / leak, 1e-6) << "z = " << z;
+        // The same error all in the inlet meter, all in the outlet's, or shared: the RMS
+        // displacement over a uniform share, from the isolator itself, is the formula's (to the
+        // second order in e/Q_L, 10 % here).
+        double sum = 0.0;
+        const int shares = 21;
+        for (int j = 0; j < shares; ++j) {
+            const double alpha = j / (shares - 1.0);
+            const double dz = position(alpha * sd, (1.0 - alpha) * sd).first - z;
+            sum += dz * dz / shares;
+        }
+        EXPECT_NEAR(std::sqrt(sum), rms * sd / leak, 0.15 * rms * sd / leak) << "z = " << z;
+        // At mid-pipe the even split is not moved by an error shared evenly, but one in either
+        // meter alone moves it by about Z/2·e/Q_L: the interval is not 0 there.
+        if (z == 42.5) {
+            EXPECT_GT(ci, 4.0);
+            EXPECT_NEAR(position(sd, 0.0).first - z, -42.5 * sd / leak, 0.6);
+            EXPECT_NEAR(position(0.0, sd).first - z, 42.5 * sd / leak, 0.6);
+        }
+    }
+}
+
 TEST(SteadyStateIsolator, TheLevelsPartIsStudentsTForTheDegreesOfFreedomBehindIt) {
     // The same data as above; the level's variance now rests on 2 degrees of freedom (a few
     // batches of leak-free data), so its 95 % quantile is t(2) = 4.303, not 1.96.
