@@ -108,18 +108,27 @@ TEST(WarmingPipe, AnHoursLearntSlopeHoldsThePositionAndItsInterval) {
 }
 
 // The same hour of warming, then the water steady from the leak's onset: the slope learnt before
-// the leak is wrong after it. The position keeps to it (about 1 m and 2 m off), and the interval
-// reaches the fit that doubts the slope as a whole (A6); without that reach it covered 5 of 30
-// cases on five seeds.
+// the leak is wrong after it. The interval reaches the fit that doubts the slope as a whole (A6;
+// without that reach it covered 5 of 30 cases on five seeds), and the prior's doubt of a resolved
+// slope, 5 of its standard errors, lets the data after the leak move the fit off it enough for
+// the targets; with 3 the 1 % leaks were 2.13 m off at worst on these three seeds.
 TEST(WarmingPipe, AWarmingThatStopsAtTheLeakIsWithinTheInterval) {
-    for (const auto& g : test::groups(
-             test::sweep(test::sim_config(), "config/scenarios/instruments/warming-1h-stops.yaml",
-                         3, {10.0, 42.0, 75.0}, "1%,2%"))) {
+    const char* scenario = "config/scenarios/instruments/warming-1h-stops.yaml";
+    double worst_one = 0.0;
+    for (const auto& g :
+         test::groups(test::sweep(test::sim_config(), scenario, 3, {10.0, 42.0, 75.0}, "1%,2%"))) {
         SCOPED_TRACE(g.leak + " at " + std::to_string(g.position_m) + " m");
         EXPECT_EQ(g.detected(), static_cast<int>(g.runs.size()));
         EXPECT_EQ(g.covered(), g.isolated());
-        EXPECT_LE(g.mean_abs_error(), g.leak == "2%" ? 1.5 : 3.0);
+        EXPECT_LE(g.mean_abs_error(), g.leak == "2%" ? 1.0 : 2.0);
+        if (g.leak == "1%") worst_one = std::max(worst_one, g.mean_abs_error());
     }
+    double worst_three = 0.0;
+    for (const auto& g : test::groups(
+             test::sweep(test::sim_config({"detector.learning.level_slope_resolved_sigmas=3"}),
+                         scenario, 3, {10.0, 42.0, 75.0}, "1%")))
+        worst_three = std::max(worst_three, g.mean_abs_error());
+    EXPECT_GT(worst_three, worst_one + 0.1) << "the wider doubt made no difference";
 }
 
 // What the operator sees of it: the estimates say the learning is held (status

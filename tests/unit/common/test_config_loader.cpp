@@ -148,20 +148,20 @@ TEST(ConfigLoader, LevelTrendIsAChoiceWithAutoByDefault) {
                 HasSubstr("'sideways' is not one of: off, widen, extrapolate, fit, auto"));
 }
 
-TEST(ConfigLoader, TheSlopesResolvedSigmasDefaultToThreeAndAreNotNegative) {
+TEST(ConfigLoader, TheSlopesResolvedSigmasDefaultToFiveAndAreNotNegative) {
     EXPECT_DOUBLE_EQ(
-        parse_config(prototype_text(), "test.yaml").engine.learning_slope_resolved_sigmas, 3.0);
+        parse_config(prototype_text(), "test.yaml").engine.learning_slope_resolved_sigmas, 5.0);
     EXPECT_DOUBLE_EQ(
         parse_config(with_line("    level_slope_resolved_sigmas: [^\n]*", ""), "test.yaml")
             .engine.learning_slope_resolved_sigmas,
-        3.0);
+        5.0);
     EXPECT_DOUBLE_EQ(
-        parse_config(with_line("level_slope_resolved_sigmas: 3", "level_slope_resolved_sigmas: 0"),
+        parse_config(with_line("level_slope_resolved_sigmas: 5", "level_slope_resolved_sigmas: 0"),
                      "test.yaml")
             .engine.learning_slope_resolved_sigmas,
         0.0);
     const auto text =
-        with_line("level_slope_resolved_sigmas: 3", "level_slope_resolved_sigmas: -2");
+        with_line("level_slope_resolved_sigmas: 5", "level_slope_resolved_sigmas: -2");
     const auto e = error_of(text);
     EXPECT_EQ(e.key(), "detector.learning.level_slope_resolved_sigmas");
     EXPECT_EQ(e.where().line, line_of(text, "level_slope_resolved_sigmas: -2"));

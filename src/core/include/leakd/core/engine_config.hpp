@@ -87,7 +87,7 @@ struct EngineConfig {
     /// With `fit`: a learnt slope this many of its standard errors from none is resolved, and
     /// the prior's doubt of it saturates there (docs/algorithm.md, "The level's slope after the
     /// alarm"); 0: the slope's square alone.
-    double learning_slope_resolved_sigmas = 3.0;
+    double learning_slope_resolved_sigmas = 5.0;
     /// a = min(floor, mean(Φ) − k·std(Φ)) once the learner has threshold_min_s of Φ: guideline
     /// 1 on line, never more sensitive than the floor. Before, a default that follows the
     /// operating point. Floor and default are Φ's level for a leak of the given fraction of the
