@@ -45,6 +45,7 @@ detector:
     balance_confirms_alarm: true # no alarm while the balance is below its leak-free mean (a leak loses water)
     level_trend: auto         # the friction level's slope after the alarm fitted with the position, the learnt slope its prior; with the temperatures read, the level held and the interval widened by it
     level_slope_resolved_sigmas: 5 # a learnt slope 5 standard errors from none is real: the prior doubts it by no more
+    exponent_resolved_sigmas: 7 # the friction law's exponent learnt across operating points replaces the shape's once 7 standard errors from it
     adaptive_threshold: true  # a = min(floor, mean(Phi) - k std(Phi)): guideline 1 on line
     threshold_floor_leak_fraction: 0.0039  # floor: Phi of a 0.39 % leak at the middle, -(m+1)(rho Q/2)^2
     threshold_default_leak_fraction: 0.10  # until learnt: Phi of a 10 % leak (real meters differ by up to 5 %)

@@ -55,6 +55,42 @@ INSTANTIATE_TEST_SUITE_P(Plants, Targets,
                                          // experiment 1's (docs/accuracy.md §3)
                                          "config/scenarios/robustness/noise-x3-long.yaml"));
 
+/// The worst mean |error| per leak size over 3 seeds of 1 % and 2 % leaks at 10, 42 and 75 m
+/// on `scenario` with `overrides`; with `check`, every leak found, none before it, and every
+/// interval covering its truth.
+std::map<std::string, double> worst_errors(const char* scenario,
+                                           const std::vector<std::string>& overrides, bool check) {
+    std::map<std::string, double> w;
+    for (const auto& g : test::groups(
+             test::sweep(test::sim_config(overrides), scenario, 3, {10.0, 42.0, 75.0}, "1%,2%"))) {
+        SCOPED_TRACE(g.leak + " at " + std::to_string(g.position_m) + " m");
+        if (check) {
+            EXPECT_EQ(g.false_alarms(), 0);
+            EXPECT_EQ(g.detected(), static_cast<int>(g.runs.size()));
+            EXPECT_EQ(g.covered(), g.isolated());
+        }
+        w[g.leak] = std::max(w[g.leak], g.mean_abs_error());
+    }
+    return w;
+}
+
+// A plant whose friction does not follow the flow (a constant f: the paper's model, and
+// TSNet's), learnt through the Swamee–Jain shape: the exponent learnt across experiment 1's
+// operating-point change (docs/algorithm.md, "The law's exponent") puts its leaks where the
+// nominal plant's are; with the shape's exponent kept they were 2.3 m and 4.1 m off at worst
+// (5 seeds), and even the 2 % leaks beyond the targets.
+TEST(ConstantFriction, TheLawsExponentIsLearntAcrossTheOperatingPointChange) {
+    const char* scenario = "config/scenarios/study/friction-constant.yaml";
+    auto worst = [&](const std::vector<std::string>& overrides, bool check) {
+        return worst_errors(scenario, overrides, check);
+    };
+    const auto learnt = worst({}, true);
+    EXPECT_LE(learnt.at("2%"), 0.5);
+    EXPECT_LE(learnt.at("1%"), 1.0);
+    const auto kept = worst({"detector.learning.exponent_resolved_sigmas=0"}, false);
+    EXPECT_GT(kept.at("2%"), 1.0);
+}
+
 // A leak that opens over ten minutes (docs/algorithm.md, "A step in the balance"): the
 // learner, 60 s behind the data, sees it grow for minutes before the alarm. Without the
 // balance guard it learnt the leak as the meters' offset and most 1 % leaks were never found
@@ -203,17 +239,7 @@ const std::vector<std::string> temperature_inputs = {
 TEST(WarmingPipe, WithTemperaturesReadTheLevelIsHeldAndWithoutThemFitted) {
     const char* scenario = "config/scenarios/instruments/combined.yaml";
     auto worst = [&](const std::vector<std::string>& overrides, bool check) {
-        std::map<std::string, double> w;
-        for (const auto& g : test::groups(test::sweep(test::sim_config(overrides), scenario, 3,
-                                                      {10.0, 42.0, 75.0}, "1%,2%"))) {
-            SCOPED_TRACE(g.leak + " at " + std::to_string(g.position_m) + " m");
-            if (check) {
-                EXPECT_EQ(g.detected(), static_cast<int>(g.runs.size()));
-                EXPECT_EQ(g.covered(), g.isolated());
-            }
-            w[g.leak] = std::max(w[g.leak], g.mean_abs_error());
-        }
-        return w;
+        return worst_errors(scenario, overrides, check);
     };
     auto fitted = temperature_inputs;
     fitted.emplace_back("detector.learning.level_trend=fit");
@@ -261,36 +287,39 @@ TEST_P(RealInstruments, TwoAndOnePercentLeaksAtThreePositions) {
 
 INSTANTIATE_TEST_SUITE_P(
     Plants, RealInstruments,
-    testing::Values(
-        Instruments{"config/scenarios/instruments/head-noise-0.02.yaml", false, true},
-        Instruments{"config/scenarios/instruments/quantised.yaml", false, true},
-        Instruments{"config/scenarios/instruments/held.yaml", false, true},
-        Instruments{"config/scenarios/instruments/damped-meters.yaml", false, true},
-        Instruments{"config/scenarios/instruments/warming.yaml", true, true},
-        // Without the temperatures the level's slope after the alarm is fitted
-        // (docs/algorithm.md, "The level's slope after the alarm"): 0.64 m and
-        // 1.25 m worst.
-        Instruments{"config/scenarios/instruments/warming.yaml", false, true},
-        // Not within the position targets (1.23 m for 2 % leaks: docs/accuracy.md
-        // §5), but its interval must say so.
-        Instruments{"config/scenarios/instruments/combined.yaml", false, true, false},
-        // All of them with the temperatures measured: the targets hold (0.88 m and
-        // 1.77 m worst).
-        Instruments{"config/scenarios/instruments/combined.yaml", true, true},
-        // An outlet meter calibrated 3 % high: the meters' difference moves with the
-        // flow, and its slope is learnt (docs/algorithm.md, "The meters' offset and
-        // the flow").
-        Instruments{"config/scenarios/instruments/meter-span-error.yaml", false, true},
-        // Meters like the real bench's (their difference moves by 12.6 % of a change
-        // of the flow): every leak found, no false alarm at the operating-point
-        // change, the interval wide (1.57 m and 3.21 m worst, docs/accuracy.md §5).
-        Instruments{"config/scenarios/instruments/bench-like-meters.yaml", false, true, false},
-        // The same difference shared by the two meters: the leak's change of each
-        // flow is misread by half of δ's slope, which the isolation takes off
-        // (docs/algorithm.md, "The meters' offset and the flow"); with δ frozen at
-        // the flow before the leak, 2.96 m and 3.20 m worst and 25 of 30
-        // covered.
-        Instruments{"config/scenarios/instruments/meter-spans-both.yaml", false, true}));
+    testing::Values(Instruments{"config/scenarios/instruments/head-noise-0.02.yaml", false, true},
+                    Instruments{"config/scenarios/instruments/quantised.yaml", false, true},
+                    Instruments{"config/scenarios/instruments/held.yaml", false, true},
+                    Instruments{"config/scenarios/instruments/damped-meters.yaml", false, true},
+                    Instruments{"config/scenarios/instruments/warming.yaml", true, true},
+                    // Without the temperatures the level's slope after the alarm is fitted
+                    // (docs/algorithm.md, "The level's slope after the alarm"): 0.64 m and
+                    // 1.25 m worst.
+                    Instruments{"config/scenarios/instruments/warming.yaml", false, true},
+                    // Not within the position targets (1.23 m for 2 % leaks: docs/accuracy.md
+                    // §5), but its interval must say so.
+                    Instruments{"config/scenarios/instruments/combined.yaml", false, true, false},
+                    // All of them with the temperatures measured: the targets hold (0.88 m and
+                    // 1.77 m worst).
+                    Instruments{"config/scenarios/instruments/combined.yaml", true, true},
+                    // An outlet meter calibrated 3 % high: the meters' difference moves with the
+                    // flow, and its slope is learnt (docs/algorithm.md, "The meters' offset and
+                    // the flow").
+                    Instruments{"config/scenarios/instruments/meter-span-error.yaml", false, true},
+                    // Meters like the real bench's (their difference moves by 12.6 % of a change
+                    // of the flow): every leak found, no false alarm at the operating-point
+                    // change, the interval wide; within the targets since the friction law's
+                    // exponent is learnt, the level seeing the meters' mean as an exponent (0.84 m
+                    // and 1.14 m worst, 1.57 m and 3.21 m before: docs/algorithm.md, "The law's
+                    // exponent").
+                    Instruments{"config/scenarios/instruments/bench-like-meters.yaml", false, true},
+                    // The same difference shared by the two meters: the leak's change of each
+                    // flow is misread by half of δ's slope, which the isolation takes off
+                    // (docs/algorithm.md, "The meters' offset and the flow"); with δ frozen at
+                    // the flow before the leak, 2.96 m and 3.20 m worst and 25 of 30
+                    // covered.
+                    Instruments{"config/scenarios/instruments/meter-spans-both.yaml", false,
+                                true}));
 
 class LeakFreeInstruments : public testing::TestWithParam<Instruments> {};
 

@@ -134,6 +134,8 @@ void load_detector_section(YamlMap d, core::EngineConfig& e) {
                                          {"auto", core::LevelTrend::automatic}});
         e.learning_slope_resolved_sigmas = l->number(
             "level_slope_resolved_sigmas", e.learning_slope_resolved_sigmas, Range::non_negative());
+        e.learning_exponent_resolved_sigmas = l->number(
+            "exponent_resolved_sigmas", e.learning_exponent_resolved_sigmas, Range::non_negative());
         e.adaptive_threshold = l->boolean("adaptive_threshold", e.adaptive_threshold);
         if (l->has("threshold_floor"))
             l->fail("threshold_floor",

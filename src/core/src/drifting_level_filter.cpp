@@ -11,17 +11,22 @@ DriftingLevelFilter::DriftingLevelFilter(const LevelFilterParams& p, double samp
       batch_samples_(std::max<std::size_t>(
           2, static_cast<std::size_t>(std::llround(p.batch_s / sample_period_s)))) {}
 
-void DriftingLevelFilter::add(double t_s, double value) {
+void DriftingLevelFilter::add(double t_s, double value, double covariate) {
     sum_ += value;
     sum_t_ += t_s;
+    sum_x_ += covariate;
     if (++n_ >= batch_samples_) close_batch();
+}
+
+void DriftingLevelFilter::add_batch(double t_s, double value, double covariate) {
+    close_batch(t_s, value, covariate);
 }
 
 void DriftingLevelFilter::interrupt() {
     if (2 * n_ >= batch_samples_) {
         close_batch();
     } else {
-        sum_ = sum_t_ = 0.0;
+        sum_ = sum_t_ = sum_x_ = 0.0;
         n_ = 0;
     }
 }
@@ -41,10 +46,15 @@ double DriftingLevelFilter::qs_of(std::size_t k) const {
 }
 
 void DriftingLevelFilter::close_batch() {
-    const double y = sum_ / static_cast<double>(n_);
-    const double t = sum_t_ / static_cast<double>(n_);
-    sum_ = sum_t_ = 0.0;
+    const double n = static_cast<double>(n_);
+    const double y = sum_ / n, t = sum_t_ / n, covariate = sum_x_ / n;
+    sum_ = sum_t_ = sum_x_ = 0.0;
     n_ = 0;
+    close_batch(t, y, covariate);
+}
+
+void DriftingLevelFilter::close_batch(double t, double y, double covariate) {
+    history_[batches_ % history_size] = {t, y, covariate};
 
     // R: half the mean square change two batches apart, once there are such changes; before,
     // the spread of the batch values so far.

@@ -32,7 +32,8 @@ Engine::Engine(const EngineConfig& config)
            config.pipe.length_m, config.learning_correlation_s,
            config.learning_level_trend != LevelTrend::off, config.learning_offset_flow_slope_max,
            config.learning_guard_sigmas, config.learning_guard_window_s,
-           config.learning_guard_hold_s, config.learning_balance_confirms_alarm}),
+           config.learning_guard_hold_s, config.learning_balance_confirms_alarm,
+           config.learning_exponent_resolved_sigmas}),
       steadiness_({.sample_period_s = config.sample_period_s,
                    .block_s = config.steadiness_block_s,
                    .sigmas = config.steadiness_sigmas,
@@ -345,6 +346,11 @@ Estimate Engine::step(const Sample& s) {
     e.state = state_;
     e.friction = friction_in_use();
     e.friction_frozen = friction_frozen_;
+    if (frozen_ && config_.learning && learnt_.valid) {
+        e.friction_exponent_shift = learnt_.exponent_shift;
+        e.friction_exponent_learnt = learnt_.exponent_learnt;
+        e.friction_exponent_learnt_std = learnt_.exponent_learnt_std;
+    }
     e.acknowledged = acknowledged_;
     e.alarm_t_s = alarm_t_s_;
     e.phi_at_alarm = phi_at_alarm_;
@@ -384,9 +390,11 @@ void Engine::raise_alarm(double t_s) {
     // after the alarm would mostly follow the heads' noise: the level is held and the interval
     // widened by its learnt slope instead (docs/algorithm.md, "The level's slope after the
     // alarm", "With the temperatures read").
+    // A temperature that has stopped being read no longer follows the viscosity (it keeps its
+    // last value): the level then drifts as without one, and is fitted.
     level_trend_ = config_.learning_level_trend;
     if (level_trend_ == LevelTrend::automatic)
-        level_trend_ = have_temperature_ ? LevelTrend::widen : LevelTrend::fit;
+        level_trend_ = temperatures_current(t_s) ? LevelTrend::widen : LevelTrend::fit;
     // With learning, the friction law fitted to the leak-free data before the leak (the delay
     // line keeps the leak's onset out), evaluated at the recent flow; without, the paper's
     // window (29) and a law through that value.
@@ -471,6 +479,7 @@ double Engine::reynolds_per_flow(const Sample& s) {
     }
     if (n > 0) {
         t /= n;
+        temperature_t_s_ = s.t_s;
         if (!have_temperature_) {
             t_filtered_c_ = t;
             have_temperature_ = true;
@@ -483,6 +492,12 @@ double Engine::reynolds_per_flow(const Sample& s) {
     if (have_temperature_)
         rpf_ = pipe_.diameter_m / (pipe_.area_m2 * water_kinematic_viscosity(t_filtered_c_));
     return rpf_;
+}
+
+bool Engine::temperatures_current(double t_s) const {
+    // Read within the last of the level's batches (learning.correlation_s): the level's recent
+    // data followed the viscosity.
+    return have_temperature_ && t_s - temperature_t_s_ <= config_.learning_correlation_s;
 }
 
 double Engine::phi_settling_time_constants(double q_op) const {

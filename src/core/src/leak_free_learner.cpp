@@ -1,6 +1,8 @@
 #include "leakd/core/leak_free_learner.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 
 namespace leakd::core {
 namespace {
@@ -24,6 +26,7 @@ LeakFreeLearner::LeakFreeLearner(const LearnerParams& p)
       line_(delay_samples_ + 1),
       guard_line_(delay_samples_ + 1),
       level_({p.level_batch_s, p.time_constant_s, p.level_trend}, p.sample_period_s),
+      level_shifted_({p.level_batch_s, p.time_constant_s, p.level_trend}, p.sample_period_s),
       offset_drift_({p.level_batch_s, p.time_constant_s}, p.sample_period_s),
       recent_weight_(1.0 - std::exp(-p.sample_period_s /
                                     std::max(p.shape_time_constant_s, p.sample_period_s))),
@@ -46,6 +49,86 @@ FrictionLaw LeakFreeLearner::shape() const {
 }
 
 void LeakFreeLearner::add(const LearnerInput& in, const SteadinessDetector& steadiness) {
+    learn(in, steadiness);
+    if (level_.batches() != shifted_batches_) learn_exponent();
+}
+
+void LeakFreeLearner::learn_exponent() {
+    shifted_batches_ = level_.batches();
+    exponent_shift_ = exponent_shift_var_ = exponent_dx2_ = 0.0;
+    exponent_learnt_ = exponent_learnt_var_ = std::numeric_limits<double>::quiet_NaN();
+    const std::size_t n = level_.history();
+    if (!(p_.exponent_resolved_sigmas > 0.0) || n < 4) return;
+    // ln y = ln L − Δn·(x − x_ref), x = ln Re, from the changes between consecutive batches
+    // (a slow drift of the level barely enters them). Only the operating-point changes say
+    // anything of Δn: elsewhere x moves by the flow meters' noise alone, which enters y too, as
+    // −(2 − n)·e (y ∝ 1/Q²): regressed on it, y would give an exponent of that noise's, not of
+    // the friction. A change counts when |Δx| is beyond 5 robust spreads of the changes (their
+    // median absolute value / 0.6745); the others give the noise of Δy.
+    std::array<double, DriftingLevelFilter::history_size> abs_dx{};
+    std::size_t pairs = 0;
+    for (std::size_t i = 1; i < n; ++i)
+        abs_dx[pairs++] = std::abs(level_.batch(i).covariate - level_.batch(i - 1).covariate);
+    auto* mid = abs_dx.begin() + static_cast<std::ptrdiff_t>(pairs / 2);
+    std::nth_element(abs_dx.begin(), mid, abs_dx.begin() + static_cast<std::ptrdiff_t>(pairs));
+    const double step = 5.0 * *mid / 0.6745;
+    // The level's drift over each change, β·Δt, would pass for the exponent at a step (a
+    // warming pipe's level falls between the batches either side of it): Δy = −Δn·Δx + β·Δt,
+    // β from all the changes, Δn from the steps alone (Δx of the others taken as 0).
+    double sxx = 0.0, sxt = 0.0, stt = 0.0, sxy = 0.0, sty = 0.0, syy = 0.0;
+    std::size_t steps = 0, used = 0;
+    for (std::size_t i = 1; i < n; ++i) {
+        const auto& a = level_.batch(i - 1);
+        const auto& b = level_.batch(i);
+        if (!(a.value > 0.0 && b.value > 0.0)) continue;
+        const double raw_dx = b.covariate - a.covariate;
+        const double dx = std::abs(raw_dx) > step ? raw_dx : 0.0;
+        const double dt = b.t_s - a.t_s, dy = std::log(b.value / a.value);
+        sxx += dx * dx;
+        sxt += dx * dt;
+        stt += dt * dt;
+        sxy += dx * dy;
+        sty += dt * dy;
+        syy += dy * dy;
+        steps += dx != 0.0 ? 1 : 0;
+        ++used;
+    }
+    if (steps == 0 || used < steps + 3 || !(sxx > 0.0) || !(stt > 0.0)) return;
+    const double det0 = sxx * stt - sxt * sxt;
+    if (!(det0 > 0.0)) return;
+    // Least squares of Δy = c·Δx + β·Δt (c = −Δn), and its residuals' variance.
+    const double c0 = (stt * sxy - sxt * sty) / det0;
+    const double beta0 = (sxx * sty - sxt * sxy) / det0;
+    const double rss = std::max(0.0, syy - c0 * sxy - beta0 * sty);
+    const double noise = rss / static_cast<double>(used - 2) + 1e-30;
+    // The shape's exponent is the prior; the data's replaces it only when it is many of its
+    // standard errors from it (exponent_resolved_sigmas): one step's Δn is at the mercy of the
+    // batches either side of it (a noisy start, a transient's tail), and a shape that is right
+    // must not be moved by them. Used, it is shrunk by var/Δn², as the meters' offset slope is.
+    const double dn = -c0, var = noise * stt / det0;
+    const double k = p_.exponent_resolved_sigmas;
+    const double shrink = dn * dn > k * k * var ? 1.0 - var / (dn * dn) : 0.0;
+    exponent_learnt_ = dn;
+    exponent_learnt_var_ = var;
+    if (shrink == 0.0) return;
+    exponent_shift_ = shrink * dn;
+    exponent_shift_var_ = shrink * var;
+    // The level filter again, on the batches with the exponent taken off (at the last
+    // batch's Reynolds number the law is unchanged).
+    const double x_ref = level_.batch(n - 1).covariate;
+    exponent_re_ = std::exp(x_ref);
+    level_shifted_.clear();
+    double dx2 = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto& b = level_.batch(i);
+        const double dx = b.covariate - x_ref;
+        level_shifted_.add_batch(b.t_s, b.value * std::exp(exponent_shift_ * dx), b.covariate);
+        dx2 += dx * dx;
+    }
+    exponent_dx2_ = dx2 / static_cast<double>(n);
+}
+
+void LeakFreeLearner::learn(const LearnerInput& in, const SteadinessDetector& steadiness) {
     watch(in);
     line_[head_] = in;
     head_ = (head_ + 1) % line_.size();
@@ -126,7 +209,7 @@ void LeakFreeLearner::add(const LearnerInput& in, const SteadinessDetector& stea
     if (x.reynolds_per_flow > 0.0) at.reynolds_per_flow = x.reynolds_per_flow;
     const double sh = at(q);
     if (sh > 0.0) {
-        level_.add(x.t_s, f / sh);
+        level_.add(x.t_s, f / sh, std::log(std::max(at.reynolds(q), 1.0)));
         level_mean_.add(f / sh,
                         std::max(weight_, 1.0 / static_cast<double>(level_mean_.count() + 1)));
     }
@@ -262,6 +345,11 @@ void LeakFreeLearner::clear() {
     recent_friction_.clear();
     recent_flow_.clear();
     level_.clear();
+    level_shifted_.clear();
+    exponent_shift_ = exponent_shift_var_ = exponent_dx2_ = 0.0;
+    exponent_learnt_ = exponent_learnt_var_ = std::numeric_limits<double>::quiet_NaN();
+    exponent_re_ = 1.0;
+    shifted_batches_ = 0;
     offset_drift_.clear();
     level_mean_.clear();
     guard_spread_.clear();
@@ -312,13 +400,24 @@ LearntState LeakFreeLearner::state() const {
                                         std::max(p_.level_batch_s, 1e-9) -
                                     1.0);
     if (level_.valid()) {
-        s.level_dof = variance_dof(level_.batches());
-        level = level_.level();
-        var = level_.variance(level_.last_time());
-        s.level_forecast = level_.forecast();
-        s.level_time_s = level_.last_time();
-        s.level_memory_batches = level_.memory_batches();
-        s.level_trend_weight = level_.trend_weight();
+        const DriftingLevelFilter& lf = level_in_use();
+        s.level_dof = variance_dof(lf.batches());
+        level = lf.level();
+        var = lf.variance(lf.last_time());
+        s.level_forecast = lf.forecast();
+        s.level_time_s = lf.last_time();
+        s.level_memory_batches = lf.memory_batches();
+        s.level_trend_weight = lf.trend_weight();
+        if (s.law.kind != FrictionLaw::Kind::constant) {
+            s.law.exponent_shift = exponent_shift_;
+            s.law.exponent_re = exponent_re_;
+        }
+        s.exponent_shift = exponent_shift_;
+        s.exponent_learnt = exponent_learnt_;
+        s.exponent_learnt_std = std::sqrt(exponent_learnt_var_);
+        // The exponent's uncertainty reaches the level through the batches it moved: their
+        // mean square distance in ln Re from the present operating point.
+        var += level * level * exponent_shift_var_ * exponent_dx2_;
     } else {
         level = samples.mean();
         var = samples.stddev() * samples.stddev();

@@ -46,6 +46,9 @@ RunSummary SummaryCollector::finish(double wall_s) const {
     s.final_state = last_.state;
     const bool leak = std::isfinite(last_.alarm_t_s);
     s.friction_frozen = finite(last_.friction_frozen);
+    s.friction_exponent_shift = finite(last_.friction_exponent_shift);
+    s.friction_exponent_learnt = finite(last_.friction_exponent_learnt);
+    s.friction_exponent_learnt_std = finite(last_.friction_exponent_learnt_std);
     s.friction = finite(last_.friction);
     s.flow_offset_m3s = finite(last_.flow_offset_m3s);
     if (leak) {
@@ -89,6 +92,9 @@ nlohmann::json to_json(const RunSummary& s) {
     j["position_ci95_m"] = opt(s.position_ci95_m);
     j["leak_flow_m3s"] = opt(s.leak_flow_m3s);
     j["friction_frozen"] = opt(s.friction_frozen);
+    j["friction_exponent_shift"] = opt(s.friction_exponent_shift);
+    j["friction_exponent_learnt"] = opt(s.friction_exponent_learnt);
+    j["friction_exponent_learnt_std"] = opt(s.friction_exponent_learnt_std);
     j["final_state"] = std::string(core::state_name(s.final_state));
     j["samples"] = s.samples;
     j["wall_s"] = s.wall_s;
@@ -192,6 +198,9 @@ std::string to_text(const RunSummary& s) {
         line("false alarms", std::to_string(s.false_alarms));
     }
     line("friction frozen", or_none(s.friction_frozen, "%.5f"));
+    line("friction exponent", or_none(s.friction_exponent_shift, "%+.4f beyond the shape's"));
+    line("friction exponent learnt", or_none(s.friction_exponent_learnt, "%+.4f") +
+                                         or_none(s.friction_exponent_learnt_std, " +- %.4f"));
     line("final state", std::string(core::state_name(s.final_state)));
     line("phi min", or_none(s.phi_min, "%.4g (m3/s)^2"));
     std::string faults;

@@ -148,23 +148,32 @@ TEST(ConfigLoader, LevelTrendIsAChoiceWithAutoByDefault) {
                 HasSubstr("'sideways' is not one of: off, widen, extrapolate, fit, auto"));
 }
 
-TEST(ConfigLoader, TheSlopesResolvedSigmasDefaultToFiveAndAreNotNegative) {
-    EXPECT_DOUBLE_EQ(
-        parse_config(prototype_text(), "test.yaml").engine.learning_slope_resolved_sigmas, 5.0);
-    EXPECT_DOUBLE_EQ(
-        parse_config(with_line("    level_slope_resolved_sigmas: [^\n]*", ""), "test.yaml")
-            .engine.learning_slope_resolved_sigmas,
-        5.0);
-    EXPECT_DOUBLE_EQ(
-        parse_config(with_line("level_slope_resolved_sigmas: 5", "level_slope_resolved_sigmas: 0"),
-                     "test.yaml")
-            .engine.learning_slope_resolved_sigmas,
-        0.0);
-    const auto text =
-        with_line("level_slope_resolved_sigmas: 5", "level_slope_resolved_sigmas: -2");
+/// detector.learning.`key`: `value` in the prototype's YAML and by default (its line removed),
+/// 0 accepted, a negative value refused naming the key and its line.
+template <typename Get>
+void expect_default_and_non_negative(const std::string& key, const std::string& value,
+                                     double expected, Get get) {
+    EXPECT_DOUBLE_EQ(get(parse_config(prototype_text(), "test.yaml")), expected);
+    EXPECT_DOUBLE_EQ(get(parse_config(with_line("    " + key + ": [^\n]*", ""), "test.yaml")),
+                     expected);
+    EXPECT_DOUBLE_EQ(get(parse_config(with_line(key + ": " + value, key + ": 0"), "test.yaml")),
+                     0.0);
+    const auto text = with_line(key + ": " + value, key + ": -2");
     const auto e = error_of(text);
-    EXPECT_EQ(e.key(), "detector.learning.level_slope_resolved_sigmas");
-    EXPECT_EQ(e.where().line, line_of(text, "level_slope_resolved_sigmas: -2"));
+    EXPECT_EQ(e.key(), "detector.learning." + key);
+    EXPECT_EQ(e.where().line, line_of(text, key + ": -2"));
+}
+
+TEST(ConfigLoader, TheSlopesResolvedSigmasDefaultToFiveAndAreNotNegative) {
+    expect_default_and_non_negative("level_slope_resolved_sigmas", "5", 5.0, [](const auto& c) {
+        return c.engine.learning_slope_resolved_sigmas;
+    });
+}
+
+TEST(ConfigLoader, TheExponentsResolvedSigmasDefaultToSevenAndAreNotNegative) {
+    expect_default_and_non_negative("exponent_resolved_sigmas", "7", 7.0, [](const auto& c) {
+        return c.engine.learning_exponent_resolved_sigmas;
+    });
 }
 
 TEST(ConfigLoader, TheBalanceGuardsKeysAndTheirRanges) {

@@ -539,6 +539,56 @@ TEST(LeakFreeLearner, WithoutAPriorTheOffsetIsOneNumber) {
     EXPECT_EQ(s.offset_at(0.01), s.flow_offset);
 }
 
+/// docs/algorithm.md, "The law's exponent": a pipe whose friction does not follow the flow
+/// (f = 0.0214 at every flow, TSNet's model), learnt through the Swamee–Jain shape anchored at
+/// the first operating point: 50 s at 4.6 L/s, then 50 s at 4.9 L/s, 0.1 mm of head noise.
+core::LearntState constant_friction_learnt(double resolved_sigmas, bool second_point) {
+    core::LearnerParams lp = slow_learner_params();
+    lp.level_batch_s = 1.0;
+    lp.law = FrictionLaw::Kind::swamee_jain;
+    lp.diameter_m = D;
+    lp.reynolds_per_flow = re_per_q;
+    lp.shape_time_constant_s = 1.0;
+    lp.k_s2_m5 = 1.0 / (2.0 * 9.81 * D * A * A);
+    lp.length_m = 85.0;
+    lp.exponent_resolved_sigmas = resolved_sigmas;
+    core::LeakFreeLearner l(lp);
+    SteadyFeed f;
+    std::mt19937_64 rng(11);
+    std::normal_distribution<double> noise(0.0, 1e-4);
+    for (int k = 0; k < 1000; ++k) {
+        const double q = second_point && k >= 500 ? 0.0049 : 0.0046;
+        const double drop = lp.k_s2_m5 * lp.length_m * 0.0214 * q * q;
+        auto in = f.in(q, q, 5.0 + noise(rng), 5.0 - drop, 0.0214, -1e-11);
+        in.t_s = 0.1 * k;
+        l.add(in, f.det);
+    }
+    return l.state();
+}
+
+TEST(LeakFreeLearner, TheLawsExponentIsLearntAcrossOperatingPoints) {
+    // The anchored shape's own exponent between the two flows, by hand: Swamee–Jain through
+    // (4.6 L/s, 0.0214) falls by this much per unit of ln Re.
+    const auto shape =
+        FrictionLaw::anchored(FrictionLaw::Kind::swamee_jain, 0.0214, 0.0046, D, re_per_q, 0);
+    const double n_shape = -std::log(shape(0.0049) / shape(0.0046)) / std::log(0.0049 / 0.0046);
+    ASSERT_GT(n_shape, 0.05);
+    const core::LearntState s = constant_friction_learnt(10.0, true);
+    // The data say n = 0: the shift is −n_shape, to the noise (batches of 1 s of 0.1 mm on a
+    // drop of 1.9 m: about 2e-5 of the level each, over one step of 0.065 in ln Re).
+    EXPECT_NEAR(s.exponent_shift, -n_shape, 0.005);
+    EXPECT_GT(s.exponent_learnt_std, 0.0);
+    EXPECT_LT(s.exponent_learnt_std, 0.005);
+    // So the law is the pipe's at both flows, where the shape alone is off by n_shape·0.065.
+    EXPECT_NEAR(s.law(0.0049) / 0.0214, 1.0, 2e-4);
+    EXPECT_NEAR(s.law(0.0046) / 0.0214, 1.0, 5e-4);
+    const core::LearntState kept = constant_friction_learnt(0.0, true);
+    EXPECT_EQ(kept.exponent_shift, 0.0);
+    EXPECT_GT(std::abs(kept.law(0.0046) / kept.law(0.0049) - 1.0), 0.5 * n_shape * 0.065);
+    // At one flow the data say nothing of the exponent: the shape's is kept.
+    EXPECT_EQ(constant_friction_learnt(10.0, false).exponent_shift, 0.0);
+}
+
 /// docs/algorithm.md, "A step in the balance": 60 s of a steady balance with white noise on
 /// the difference, then a step of `step` m³/s for `after_s`; the learner then.
 core::LeakFreeLearner balance_stepped(double guard_sigmas, double step, double after_s) {

@@ -55,8 +55,11 @@ class DriftingLevelFilter {
 
     DriftingLevelFilter(const LevelFilterParams& p, double sample_period_s);
 
-    /// One steady sample's normalised friction at time t_s.
-    void add(double t_s, double value);
+    /// One steady sample's normalised friction at time t_s, and a covariate of it (the log of
+    /// its Reynolds number: the batches keep their mean, for the law's exponent).
+    void add(double t_s, double value, double covariate = 0.0);
+    /// A batch already formed (mean time, value and covariate): what `add` closes.
+    void add_batch(double t_s, double value, double covariate);
     /// A sample that is not steady: the open batch is closed when at least half full, else
     /// dropped.
     void interrupt();
@@ -82,6 +85,17 @@ class DriftingLevelFilter {
     /// Time of the last batch's data.
     [[nodiscard]] double last_time() const { return t_last_; }
 
+    /// A closed batch: its mean time, value and covariate.
+    struct Batch {
+        double t_s = 0.0, value = 0.0, covariate = 0.0;
+    };
+    /// The last `history_size` batches are kept (a ring), oldest first through batch(i).
+    static constexpr std::size_t history_size = 256;
+    [[nodiscard]] std::size_t history() const { return std::min(batches_, history_size); }
+    [[nodiscard]] const Batch& batch(std::size_t i) const {
+        return history_[(batches_ - history() + i) % history_size];
+    }
+
   private:
     struct Candidate {
         double x = 0.0, s = 0.0;                 ///< level and slope (per second)
@@ -90,8 +104,9 @@ class DriftingLevelFilter {
     };
     LevelFilterParams p_;
     std::size_t batch_samples_;
-    double sum_ = 0.0, sum_t_ = 0.0;
+    double sum_ = 0.0, sum_t_ = 0.0, sum_x_ = 0.0;
     std::size_t n_ = 0;
+    std::array<Batch, history_size> history_{};
     std::array<double, 3> ring_{};  ///< the last batch values, for the lag-2 change
     std::size_t batches_ = 0;
     double t_last_ = 0.0;
@@ -108,6 +123,7 @@ class DriftingLevelFilter {
     double trend_weight_ = 0.0;
 
     void close_batch();
+    void close_batch(double t, double y, double covariate);
     void average();
     [[nodiscard]] std::size_t used_models() const { return p_.trend ? models : memories.size(); }
     [[nodiscard]] double q_of(std::size_t k) const;   ///< random walk k's q

@@ -63,6 +63,8 @@ class Engine {
     static std::uint64_t samples_for(double seconds, double period);
     /// D/(A·ν) from the measured temperature when there is one, else the configured ν.
     double reynolds_per_flow(const Sample& s);
+    /// A temperature was read within the last batch of the level's data before t_s.
+    [[nodiscard]] bool temperatures_current(double t_s) const;
     /// Φ's level for a leak of `fraction` of the flow q at the pipe's middle.
     [[nodiscard]] double phi_of_leak(double fraction, double q) const;
     /// Time constants of (16)'s memory before Φ is learnt, once the offset is taken off.
@@ -106,6 +108,7 @@ class Engine {
     double rpf_ = 0.0;  ///< D/(A·ν): of the configured ν until a temperature is read
     double t_filtered_c_ = 0.0;
     bool have_temperature_ = false;
+    double temperature_t_s_ = 0.0;         ///< the time of the last temperature read
     std::uint64_t offset_on_samples_ = 0;  ///< since the learnt offset is taken off the residuals
     double phi_before_offset_ = 0.0;       ///< |Φ| as the offset was first taken off
     FrictionLaw law_;                      ///< after the alarm

@@ -88,6 +88,9 @@ struct EngineConfig {
     /// the prior's doubt of it saturates there (docs/algorithm.md, "The level's slope after the
     /// alarm"); 0: the slope's square alone.
     double learning_slope_resolved_sigmas = 5.0;
+    /// The friction law's exponent beyond its shape is used once this many of its standard
+    /// errors from the shape's (0: never; docs/algorithm.md, "The law's exponent").
+    double learning_exponent_resolved_sigmas = 7.0;
     /// a = min(floor, mean(Φ) − k·std(Φ)) once the learner has threshold_min_s of Φ: guideline
     /// 1 on line, never more sensitive than the floor. Before, a default that follows the
     /// operating point. Floor and default are Φ's level for a leak of the given fraction of the

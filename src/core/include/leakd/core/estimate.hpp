@@ -47,6 +47,12 @@ struct Estimate {
     double friction_in = none;      ///< (26), NaN when guarded
     double friction_out = none;     ///< (27)
     double friction_frozen = none;  ///< (29), after the alarm
+    /// After the alarm: the friction law's exponent in use beyond its shape's (0: the shape's),
+    /// and the data's, used or not, with its standard error (docs/algorithm.md, "The law's
+    /// exponent"; none without an operating-point change).
+    double friction_exponent_shift = none;
+    double friction_exponent_learnt = none;
+    double friction_exponent_learnt_std = none;
     // alarm and isolation
     EngineState state = EngineState::starting;
     std::uint32_t events = 0;

@@ -33,6 +33,10 @@ struct FrictionLaw {
     double diameter_m = 0.0;         ///< to form Re = |Q|·D/(A·ν) = 4|Q|/(π·D·ν)
     double reynolds_per_flow = 0.0;  ///< D/(A·ν), s/m³
     double scale = 1.0;  ///< swamee_jain, power: multiplies the law (its anchored level)
+    /// swamee_jain, power: the law's exponent learnt beyond its shape, a factor
+    /// (Re/exponent_re)^−exponent_shift (docs/algorithm.md, "The law's exponent").
+    double exponent_shift = 0.0;
+    double exponent_re = 1.0;
 
     static FrictionLaw constant_f(double value) {
         FrictionLaw law;
@@ -41,6 +45,11 @@ struct FrictionLaw {
     }
 
     [[nodiscard]] double reynolds(double q) const { return std::abs(q) * reynolds_per_flow; }
+    [[nodiscard]] double shift(double q) const {
+        return exponent_shift == 0.0
+                   ? 1.0
+                   : std::pow(std::max(reynolds(q), 1.0) / exponent_re, -exponent_shift);
+    }
 
     /// The friction factor at flow q (m³/s).
     [[nodiscard]] double operator()(double q) const {
@@ -48,9 +57,9 @@ struct FrictionLaw {
             case Kind::constant:
                 return f;
             case Kind::swamee_jain:
-                return scale * swamee_jain(reynolds(q), roughness_m, diameter_m);
+                return scale * swamee_jain(reynolds(q), roughness_m, diameter_m) * shift(q);
             case Kind::power:
-                return scale * c * std::pow(std::max(reynolds(q), 1.0), -n);
+                return scale * c * std::pow(std::max(reynolds(q), 1.0), -n) * shift(q);
         }
         return f;
     }

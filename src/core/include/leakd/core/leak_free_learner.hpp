@@ -64,6 +64,10 @@ struct LearnerParams {
     /// could come from, the guard's window not below its mean (docs/algorithm.md, "The balance
     /// confirms the alarm").
     bool balance_confirms_alarm = false;
+    /// The law's exponent beyond its shape, learnt from the level's batches either side of
+    /// operating-point changes, is used once it is this many of its standard errors from the
+    /// shape's (docs/algorithm.md, "The law's exponent"). 0: the shape's exponent is kept.
+    double exponent_resolved_sigmas = 0.0;
 };
 
 /// One sample as the learner sees it.
@@ -127,7 +131,12 @@ struct LearntState {
     /// The level's prediction after its data (its slope, and its variance's growth: the
     /// forecast's c0 is level_variance).
     LevelForecast level_forecast{};
-    double level_time_s = 0.0;          ///< ... the time of its last data
+    double level_time_s = 0.0;    ///< ... the time of its last data
+    double exponent_shift = 0.0;  ///< the law's exponent in use beyond its shape's
+    /// The data's exponent beyond the shape's and its standard error, used or not (NaN
+    /// without an operating-point change; docs/algorithm.md, "The law's exponent").
+    double exponent_learnt = std::numeric_limits<double>::quiet_NaN();
+    double exponent_learnt_std = std::numeric_limits<double>::quiet_NaN();
     double level_memory_batches = 0.0;  ///< the likeliest model's memory (0: all the data)
     double level_trend_weight = 0.0;    ///< the trend models' weight, 0–1
     double flow_offset_std = 0.0;       ///< standard uncertainty of δ at flow_offset_time_s...
@@ -225,8 +234,24 @@ class LeakFreeLearner {
     double offset_cov_ = 0.0;  ///< their exponentially weighted covariance with Qin − Qout
     EwStat recent_friction_, recent_flow_;  ///< short window: the shape's operating point
     DriftingLevelFilter level_;             ///< f/shape(Re), drifting
-    DriftingLevelFilter offset_drift_;      ///< Qin − Qout, drifting
-    EwStat level_mean_;                     ///< f/shape(Re) of every steady sample
+    /// level_'s batches with the learnt exponent taken off, refitted as each batch closes.
+    DriftingLevelFilter level_shifted_;
+    double exponent_shift_ = 0.0, exponent_shift_var_ = 0.0, exponent_re_ = 1.0;
+    double exponent_dx2_ = 0.0;
+    /// The data's Δn and its variance, used or not (NaN without an operating-point change).
+    double exponent_learnt_ = std::numeric_limits<double>::quiet_NaN();
+    double exponent_learnt_var_ =
+        std::numeric_limits<double>::quiet_NaN();  ///< mean square of the batches' ln Re − the last
+                                                   ///< one's
+    std::size_t shifted_batches_ = 0;
+    /// After a level batch closed: the exponent from the batches, and level_shifted_.
+    void learn_exponent();
+    [[nodiscard]] const DriftingLevelFilter& level_in_use() const {
+        return exponent_shift_ != 0.0 ? level_shifted_ : level_;
+    }
+    void learn(const LearnerInput& in, const SteadinessDetector& steadiness);
+    DriftingLevelFilter offset_drift_;  ///< Qin − Qout, drifting
+    EwStat level_mean_;                 ///< f/shape(Re) of every steady sample
     double recent_weight_;
     FrictionLaw shape_;  ///< absolute shape, fixed once chosen
     std::size_t shape_after_;

@@ -48,6 +48,9 @@ struct RunSummary {
     std::optional<double> position_ci95_m;  ///< 95 % half-width (steady_state isolation only)
     std::optional<double> leak_flow_m3s;
     std::optional<double> friction_frozen;
+    std::optional<double> friction_exponent_shift;   ///< after the alarm, in use
+    std::optional<double> friction_exponent_learnt;  ///< the data's, with its std
+    std::optional<double> friction_exponent_learnt_std;
     core::EngineState final_state = core::EngineState::starting;
     long samples = 0;
     double wall_s = 0.0;
