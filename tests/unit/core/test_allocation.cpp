@@ -35,6 +35,11 @@ TEST_P(NoAllocation, StepAllocatesNothingInAnyState) {
         cfg.adaptive_threshold = true;
         cfg.friction_law = leakd::core::FrictionLaw::Kind::swamee_jain;
         cfg.isolation_method = leakd::core::IsolationMethod::steady_state;
+        // Level batches of 1 s, so that they close, and the friction law's exponent is learnt
+        // across the flow's step below (LeakFreeLearner::learn_exponent, in the loop).
+        cfg.learning_correlation_s = 1.0;
+        cfg.learning_shape_time_constant_s = 2.0;
+        cfg.steadiness_holdoff_s = 1.0;
     }
     cfg.startup_s = 5.0;
     cfg.isolation_settle_s = 2.0;
@@ -63,7 +68,12 @@ TEST_P(NoAllocation, StepAllocatesNothingInAnyState) {
             saw[static_cast<int>(e.state)] = true;
         }
     };
-    run(35, 0, 0, false);  // STARTING, MONITORING
+    run(60, 0, 0, false);        // STARTING, MONITORING
+    run(40, 2e-4, 2e-4, false);  // an operating-point change: the flows up 4 %, the heads not
+    if (std::get<1>(GetParam())) {
+        EXPECT_TRUE(std::isfinite(engine.learnt().exponent_learnt)) << "no exponent was learnt";
+        EXPECT_NE(engine.learnt().exponent_shift, 0.0);
+    }
     // A leak whose residuals are symmetric, so that adaptation cannot absorb them at any N.
     run(95, 5e-5, -5e-5, false);  // LEAK, ISOLATED
     engine.acknowledge();
