@@ -53,10 +53,14 @@ void LeakFreeLearner::add(const LearnerInput& in, const SteadinessDetector& stea
     if (level_.batches() != shifted_batches_) learn_exponent();
 }
 
-void LeakFreeLearner::learn_exponent() {
-    shifted_batches_ = level_.batches();
+void LeakFreeLearner::forget_exponent() {
     exponent_shift_ = exponent_shift_var_ = exponent_dx2_ = 0.0;
     exponent_learnt_ = exponent_learnt_var_ = std::numeric_limits<double>::quiet_NaN();
+}
+
+void LeakFreeLearner::learn_exponent() {
+    shifted_batches_ = level_.batches();
+    forget_exponent();
     const std::size_t n = level_.history();
     if (!(p_.exponent_resolved_sigmas > 0.0) || n < 4) return;
     // ln y = ln L − Δn·(x − x_ref), x = ln Re, from the changes between consecutive batches
@@ -64,7 +68,7 @@ void LeakFreeLearner::learn_exponent() {
     // anything of Δn: elsewhere x moves by the flow meters' noise alone, which enters y too, as
     // −(2 − n)·e (y ∝ 1/Q²): regressed on it, y would give an exponent of that noise's, not of
     // the friction. A change counts when |Δx| is beyond 5 robust spreads of the changes (their
-    // median absolute value / 0.6745); the others give the noise of Δy.
+    // median absolute value / 0.6745).
     std::array<double, DriftingLevelFilter::history_size> abs_dx{};
     std::size_t pairs = 0;
     for (std::size_t i = 1; i < n; ++i)
@@ -346,8 +350,7 @@ void LeakFreeLearner::clear() {
     recent_flow_.clear();
     level_.clear();
     level_shifted_.clear();
-    exponent_shift_ = exponent_shift_var_ = exponent_dx2_ = 0.0;
-    exponent_learnt_ = exponent_learnt_var_ = std::numeric_limits<double>::quiet_NaN();
+    forget_exponent();
     exponent_re_ = 1.0;
     shifted_batches_ = 0;
     offset_drift_.clear();

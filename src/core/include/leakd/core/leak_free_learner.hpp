@@ -246,6 +246,7 @@ class LeakFreeLearner {
     std::size_t shifted_batches_ = 0;
     /// After a level batch closed: the exponent from the batches, and level_shifted_.
     void learn_exponent();
+    void forget_exponent();  ///< the shape's exponent, none learnt
     [[nodiscard]] const DriftingLevelFilter& level_in_use() const {
         return exponent_shift_ != 0.0 ? level_shifted_ : level_;
     }
