@@ -54,6 +54,7 @@ detector:
   friction_law:               # after the alarm, in the observer and the isolation
     model: swamee_jain        # the law's shape: scalar (the paper's frozen f), swamee_jain or power
     exponent: 0.2             # n of the power law f = c Re^-n
+    exponent_std: 0.12        # the exponent's uncertainty where one operating point says nothing of it: constant f (n = 0) to a smooth pipe's (0.25); in the interval
   correlation:                # (15)-(16)
     lambda: 0.99
     shifts: 10                # m

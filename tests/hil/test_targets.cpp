@@ -91,6 +91,30 @@ TEST(ConstantFriction, TheLawsExponentIsLearntAcrossTheOperatingPointChange) {
     EXPECT_GT(kept.at("2%"), 1.0);
 }
 
+// TSNet's set-up at one operating point (a reservoir, a fixed outlet demand, f constant;
+// docs/algorithm.md, "The exponent's uncertainty"): nothing tells the law's exponent, and the
+// shape's (Swamee–Jain's, about 0.115 above the plant's 0) places the leaks at 75 m about 4.5 m
+// short. The interval counts the exponent's uncertainty and covers every one; without it
+// (exponent_std 0) it missed them, 16 of 30 covered for five seeds.
+TEST(ConstantFriction, AtOneOperatingPointTheIntervalCountsTheExponentsUncertainty) {
+    const char* scenario = "config/scenarios/study/reservoir-demand-friction-constant.yaml";
+    const auto counted = worst_errors(scenario, {}, true);
+    EXPECT_GT(counted.at("2%"), 3.0) << "the shape's exponent no longer misplaces these leaks";
+    // One flow all run: the prior's uncertainty, as the summary reports it.
+    const auto one = test::run(test::sim_config(), scenario, 1);
+    ASSERT_TRUE(one.friction_exponent_std.has_value());
+    EXPECT_EQ(*one.friction_exponent_std, 0.12);
+    int covered = 0, isolated = 0;
+    for (const auto& g :
+         test::groups(test::sweep(test::sim_config({"detector.friction_law.exponent_std=0"}),
+                                  scenario, 3, {75.0}, "1%,2%"))) {
+        covered += g.covered();
+        isolated += g.isolated();
+    }
+    EXPECT_GT(isolated, 0);
+    EXPECT_LT(covered, isolated);
+}
+
 // A leak that opens over ten minutes (docs/algorithm.md, "A step in the balance"): the
 // learner, 60 s behind the data, sees it grow for minutes before the alarm. Without the
 // balance guard it learnt the leak as the meters' offset and most 1 % leaks were never found

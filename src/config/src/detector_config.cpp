@@ -157,6 +157,8 @@ void load_detector_section(YamlMap d, core::EngineConfig& e) {
                       {"swamee_jain", core::FrictionLaw::Kind::swamee_jain},
                       {"power", core::FrictionLaw::Kind::power}});
         e.friction_law_exponent = fl->number("exponent", e.friction_law_exponent, Range{0.0, 1.0});
+        e.friction_law_exponent_std =
+            fl->number("exponent_std", e.friction_law_exponent_std, Range{0.0, 1.0});
         fl->finish();
     }
     if ((e.adaptive_threshold || e.friction_law != core::FrictionLaw::Kind::constant) &&

@@ -24,16 +24,26 @@ Engine::Engine(const EngineConfig& config)
       balance_(static_cast<std::size_t>(config.magnitude_window)),
       positions_(static_cast<std::size_t>(config.isolation_window)),
       learner_(
-          {config.learning_time_constant_s, config.learning_delay_s, config.sample_period_s,
-           config.learning_min_s, config.friction_law, pipe_.diameter_m,
+          {config.learning_time_constant_s,
+           config.learning_delay_s,
+           config.sample_period_s,
+           config.learning_min_s,
+           config.friction_law,
+           pipe_.diameter_m,
            pipe_.diameter_m / (pipe_.area_m2 * pipe_.kinematic_viscosity_m2s),
-           config.friction_law_exponent, config.learning_shape_time_constant_s,
+           config.friction_law_exponent,
+           config.learning_shape_time_constant_s,
            1.0 / (2.0 * config.pipe.gravity_ms2 * pipe_.diameter_m * pipe_.area_m2 * pipe_.area_m2),
-           config.pipe.length_m, config.learning_correlation_s,
-           config.learning_level_trend != LevelTrend::off, config.learning_offset_flow_slope_max,
-           config.learning_guard_sigmas, config.learning_guard_window_s,
-           config.learning_guard_hold_s, config.learning_balance_confirms_alarm,
-           config.learning_exponent_resolved_sigmas}),
+           config.pipe.length_m,
+           config.learning_correlation_s,
+           config.learning_level_trend != LevelTrend::off,
+           config.learning_offset_flow_slope_max,
+           config.learning_guard_sigmas,
+           config.learning_guard_window_s,
+           config.learning_guard_hold_s,
+           config.learning_balance_confirms_alarm,
+           config.learning_exponent_resolved_sigmas,
+           config.friction_law_exponent_std}),
       steadiness_({.sample_period_s = config.sample_period_s,
                    .block_s = config.steadiness_block_s,
                    .sigmas = config.steadiness_sigmas,
@@ -47,6 +57,7 @@ Engine::Engine(const EngineConfig& config)
            1.0 / (2.0 * config.pipe.gravity_ms2 * pipe_.diameter_m * pipe_.area_m2 * pipe_.area_m2),
            config.sample_period_s, config.steady_batch_s}),
       steady_unsplit_(steady_),
+      steady_exponent_(steady_),
       rpf_(pipe_.diameter_m / (pipe_.area_m2 * pipe_.kinematic_viscosity_m2s)),
       threshold_(config.threshold),
       startup_samples_(samples_for(config.startup_s, config.sample_period_s)),
@@ -350,6 +361,7 @@ Estimate Engine::step(const Sample& s) {
         e.friction_exponent_shift = learnt_.exponent_shift;
         e.friction_exponent_learnt = learnt_.exponent_learnt;
         e.friction_exponent_learnt_std = learnt_.exponent_learnt_std;
+        e.friction_exponent_std = exponent_std_;
     }
     e.acknowledged = acknowledged_;
     e.alarm_t_s = alarm_t_s_;
@@ -432,10 +444,28 @@ void Engine::raise_alarm(double t_s) {
         split_b_std_ = std::sqrt(shrink * b_var);
         const FrictionLaw law = use_law_ ? law_ : FrictionLaw::constant_f(friction_frozen_);
         const double offset = flow_offset(q_mean_);
+        // One operating point says nothing of how f follows the flow, and a leak moves the
+        // flows either side of it: an error of the exponent moves z (docs/algorithm.md, "The
+        // exponent's uncertainty"). Not for the paper's scalar f, which has no exponent.
+        exponent_std_ =
+            learnt && use_law_ && std::isfinite(learnt_.exponent_std) ? learnt_.exponent_std : 0.0;
         each_isolator([&](SteadyStateIsolator& i) {
             i.start(law, offset, rel, offset_std);
             if (learnt) i.set_uncertainty_dof(learnt_.level_dof, learnt_.offset_dof);
         });
+        if (exponent_std_ != 0.0) {
+            // Turned about the level's last batch: there the level is what the data say.
+            FrictionLaw turned = law;
+            const double shift = turned.exponent_shift;
+            const double pivot = learnt_.exponent_pivot_re;
+            // (Re/Re₁)^−s·(Re/Re₂)^−σ with one pivot: when s is already used its pivot is
+            // that batch's, so the two agree.
+            turned.exponent_shift = shift + exponent_std_;
+            turned.exponent_re = pivot;
+            steady_exponent_.start(turned, offset, rel, offset_std);
+            if (learnt) steady_exponent_.set_uncertainty_dof(learnt_.level_dof, learnt_.offset_dof);
+            steady_exponent_.set_offset_slope(split_b_, learnt_.flow);
+        }
         steady_.set_offset_slope(split_b_, learnt_.flow);
         const LevelForecast& lf = learnt_.level_forecast;
         // The slope after the alarm is fitted; the learnt one is its prior, with its variance
@@ -553,7 +583,14 @@ void Engine::step_observer(double h_in, double h_out, bool first_substeps) {
 }
 
 double Engine::steady_ci95(double z) const {
-    const double half = steady_.ci95();
+    double half = steady_.ci95();
+    if (exponent_std_ != 0.0 && std::isfinite(half) && std::isfinite(z)) {
+        // Linear in the exponent to first order: the turned isolation's position is z moved by
+        // one standard uncertainty of it, independent of the rest of the interval.
+        const double zn = steady_exponent_.position();
+        if (std::isfinite(zn))
+            half = std::min(std::hypot(half, 1.96 * (zn - z)), steady_.whole_pipe_from(z));
+    }
     if (split_b_ == 0.0 || !(split_b_std_ > 0.0)) return half;
     // The position is linear in b to first order (docs/algorithm.md, "The meters' offset and
     // the flow"): dz/db from the two isolations, and b's standard uncertainty through it,
@@ -601,7 +638,8 @@ bool Engine::rearm() {
     detector_.reset();
     steady_.stop();
     steady_unsplit_.stop();
-    split_b_ = split_b_std_ = 0.0;
+    steady_exponent_.stop();
+    split_b_ = split_b_std_ = exponent_std_ = 0.0;
     use_law_ = false;
     threshold_ = config_.threshold;
     learner_.flush_delay();

@@ -58,6 +58,20 @@ void LeakFreeLearner::forget_exponent() {
     exponent_learnt_ = exponent_learnt_var_ = std::numeric_limits<double>::quiet_NaN();
 }
 
+double LeakFreeLearner::exponent_std() const {
+    // Used, the data's exponent has its own (shrunk) variance. Kept, the shape may still be
+    // off by what the data showed, up to exponent_resolved_sigmas of their standard errors:
+    // the root mean square of the data's Δn about the shape, at most the prior's. Without an
+    // operating-point change nothing tells the exponent: the prior's (docs/algorithm.md, "The
+    // exponent's uncertainty").
+    const double prior = p_.exponent_prior_std;
+    if (exponent_shift_ != 0.0) return std::sqrt(exponent_shift_var_);
+    if (std::isfinite(exponent_learnt_) && std::isfinite(exponent_learnt_var_))
+        return std::min(prior,
+                        std::sqrt(exponent_learnt_ * exponent_learnt_ + exponent_learnt_var_));
+    return prior;
+}
+
 void LeakFreeLearner::learn_exponent() {
     shifted_batches_ = level_.batches();
     forget_exponent();
@@ -418,6 +432,8 @@ LearntState LeakFreeLearner::state() const {
         s.exponent_shift = exponent_shift_;
         s.exponent_learnt = exponent_learnt_;
         s.exponent_learnt_std = std::sqrt(exponent_learnt_var_);
+        s.exponent_std = exponent_std();
+        s.exponent_pivot_re = std::exp(lf.batch(lf.history() - 1).covariate);
         // The exponent's uncertainty reaches the level through the batches it moved: their
         // mean square distance in ln Re from the present operating point.
         var += level * level * exponent_shift_var_ * exponent_dx2_;

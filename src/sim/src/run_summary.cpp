@@ -49,6 +49,7 @@ RunSummary SummaryCollector::finish(double wall_s) const {
     s.friction_exponent_shift = finite(last_.friction_exponent_shift);
     s.friction_exponent_learnt = finite(last_.friction_exponent_learnt);
     s.friction_exponent_learnt_std = finite(last_.friction_exponent_learnt_std);
+    s.friction_exponent_std = finite(last_.friction_exponent_std);
     s.friction = finite(last_.friction);
     s.flow_offset_m3s = finite(last_.flow_offset_m3s);
     if (leak) {
@@ -95,6 +96,7 @@ nlohmann::json to_json(const RunSummary& s) {
     j["friction_exponent_shift"] = opt(s.friction_exponent_shift);
     j["friction_exponent_learnt"] = opt(s.friction_exponent_learnt);
     j["friction_exponent_learnt_std"] = opt(s.friction_exponent_learnt_std);
+    j["friction_exponent_std"] = opt(s.friction_exponent_std);
     j["final_state"] = std::string(core::state_name(s.final_state));
     j["samples"] = s.samples;
     j["wall_s"] = s.wall_s;
@@ -201,6 +203,7 @@ std::string to_text(const RunSummary& s) {
     line("friction exponent", or_none(s.friction_exponent_shift, "%+.4f beyond the shape's"));
     line("friction exponent learnt", or_none(s.friction_exponent_learnt, "%+.4f") +
                                          or_none(s.friction_exponent_learnt_std, " +- %.4f"));
+    line("friction exponent std", or_none(s.friction_exponent_std, "%.4f (in the interval)"));
     line("final state", std::string(core::state_name(s.final_state)));
     line("phi min", or_none(s.phi_min, "%.4g (m3/s)^2"));
     std::string faults;

@@ -152,7 +152,8 @@ TEST(ConfigLoader, LevelTrendIsAChoiceWithAutoByDefault) {
 /// 0 accepted, a negative value refused naming the key and its line.
 template <typename Get>
 void expect_default_and_non_negative(const std::string& key, const std::string& value,
-                                     double expected, Get get) {
+                                     double expected, Get get,
+                                     const std::string& section = "detector.learning.") {
     EXPECT_DOUBLE_EQ(get(parse_config(prototype_text(), "test.yaml")), expected);
     EXPECT_DOUBLE_EQ(get(parse_config(with_line("    " + key + ": [^\n]*", ""), "test.yaml")),
                      expected);
@@ -160,7 +161,7 @@ void expect_default_and_non_negative(const std::string& key, const std::string& 
                      0.0);
     const auto text = with_line(key + ": " + value, key + ": -2");
     const auto e = error_of(text);
-    EXPECT_EQ(e.key(), "detector.learning." + key);
+    EXPECT_EQ(e.key(), section + key);
     EXPECT_EQ(e.where().line, line_of(text, key + ": -2"));
 }
 
@@ -174,6 +175,12 @@ TEST(ConfigLoader, TheExponentsResolvedSigmasDefaultToSevenAndAreNotNegative) {
     expect_default_and_non_negative("exponent_resolved_sigmas", "7", 7.0, [](const auto& c) {
         return c.engine.learning_exponent_resolved_sigmas;
     });
+}
+
+TEST(ConfigLoader, TheExponentsStdDefaultsToAPriorOfTwelveHundredthsAndIsNotNegative) {
+    expect_default_and_non_negative(
+        "exponent_std", "0.12", 0.12,
+        [](const auto& c) { return c.engine.friction_law_exponent_std; }, "detector.friction_law.");
 }
 
 TEST(ConfigLoader, TheBalanceGuardsKeysAndTheirRanges) {

@@ -552,6 +552,7 @@ core::LearntState constant_friction_learnt(double resolved_sigmas, bool second_p
     lp.k_s2_m5 = 1.0 / (2.0 * 9.81 * D * A * A);
     lp.length_m = 85.0;
     lp.exponent_resolved_sigmas = resolved_sigmas;
+    lp.exponent_prior_std = 0.12;
     core::LeakFreeLearner l(lp);
     SteadyFeed f;
     std::mt19937_64 rng(11);
@@ -587,6 +588,31 @@ TEST(LeakFreeLearner, TheLawsExponentIsLearntAcrossOperatingPoints) {
     EXPECT_GT(std::abs(kept.law(0.0046) / kept.law(0.0049) - 1.0), 0.5 * n_shape * 0.065);
     // At one flow the data say nothing of the exponent: the shape's is kept.
     EXPECT_EQ(constant_friction_learnt(10.0, false).exponent_shift, 0.0);
+}
+
+TEST(LeakFreeLearner, TheExponentsUncertaintyIsTheDatasWhereTheyTellItElseThePriors) {
+    // docs/algorithm.md, "The exponent's uncertainty". Used, the data's exponent has its own
+    // standard error (shrunk by 1 − var/Δn², here 1 − 1e-3: the same to 1e-3 of it).
+    const core::LearntState used = constant_friction_learnt(10.0, true);
+    ASSERT_NE(used.exponent_shift, 0.0);
+    EXPECT_NEAR(used.exponent_std, used.exponent_learnt_std, 1e-3 * used.exponent_learnt_std);
+    // Turned about the last batch's Reynolds number: 4.9 L/s.
+    EXPECT_NEAR(used.exponent_pivot_re, re_per_q * 0.0049, 1e-9 * re_per_q * 0.0049);
+    // Kept (k = 10⁶: learnt, never used), the shape is off by what the data showed: the root
+    // mean square of their Δn (−n_shape) and its standard error, below the prior's 0.12.
+    const auto shape =
+        FrictionLaw::anchored(FrictionLaw::Kind::swamee_jain, 0.0214, 0.0046, D, re_per_q, 0);
+    const double n_shape = -std::log(shape(0.0049) / shape(0.0046)) / std::log(0.0049 / 0.0046);
+    const core::LearntState kept = constant_friction_learnt(1e6, true);
+    ASSERT_EQ(kept.exponent_shift, 0.0);
+    EXPECT_NEAR(kept.exponent_std, std::hypot(kept.exponent_learnt, kept.exponent_learnt_std),
+                1e-12);
+    EXPECT_NEAR(kept.exponent_std, n_shape, 0.005);
+    // At one flow the data say nothing of it: the prior's.
+    const core::LearntState one = constant_friction_learnt(10.0, false);
+    EXPECT_TRUE(std::isnan(one.exponent_learnt));
+    EXPECT_EQ(one.exponent_std, 0.12);
+    EXPECT_NEAR(one.exponent_pivot_re, re_per_q * 0.0046, 1e-9 * re_per_q * 0.0046);
 }
 
 /// docs/algorithm.md, "A step in the balance": 60 s of a steady balance with white noise on

@@ -94,6 +94,12 @@ class Engine {
     /// meters' offset and the flow"). Fed only while split_b_ is not 0.
     SteadyStateIsolator steady_unsplit_;
     double split_b_ = 0.0, split_b_std_ = 0.0;
+    /// The same isolation with the law's exponent turned by its standard uncertainty about
+    /// the level's operating point: the difference of the positions is how far that
+    /// uncertainty moves z (docs/algorithm.md, "The exponent's uncertainty"). Fed only while
+    /// exponent_std_ is not 0.
+    SteadyStateIsolator steady_exponent_;
+    double exponent_std_ = 0.0;
     /// The level's trend after this alarm: the configured one, `automatic` resolved at the
     /// alarm (LevelTrend).
     LevelTrend level_trend_ = LevelTrend::fit;
@@ -102,8 +108,9 @@ class Engine {
     void each_isolator(F&& f) {
         f(steady_);
         if (split_b_ != 0.0) f(steady_unsplit_);
+        if (exponent_std_ != 0.0) f(steady_exponent_);
     }
-    /// steady_'s interval about its position z, with b's uncertainty.
+    /// steady_'s interval about its position z, with b's and the exponent's uncertainties.
     [[nodiscard]] double steady_ci95(double z) const;
     double rpf_ = 0.0;  ///< D/(A·ν): of the configured ν until a temperature is read
     double t_filtered_c_ = 0.0;

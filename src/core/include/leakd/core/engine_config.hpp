@@ -105,6 +105,10 @@ struct EngineConfig {
     /// power = a law through the learnt (Q̄, f̄), evaluated per reach with its own flow.
     FrictionLaw::Kind friction_law = FrictionLaw::Kind::constant;
     double friction_law_exponent = 0.2;  ///< n of the power law
+    /// The standard uncertainty of the law's exponent where one operating point says nothing
+    /// of it: constant friction (n = 0) to a smooth pipe's (about 0.25) about Swamee–Jain's
+    /// (docs/algorithm.md, "The exponent's uncertainty"). 0: not counted.
+    double friction_law_exponent_std = 0.12;
 
     // states
     double startup_s = 60.0;         ///< STARTING: observer and filters warm up, no alarm

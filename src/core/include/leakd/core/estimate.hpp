@@ -53,6 +53,9 @@ struct Estimate {
     double friction_exponent_shift = none;
     double friction_exponent_learnt = none;
     double friction_exponent_learnt_std = none;
+    /// ... and the exponent's standard uncertainty the interval counts (docs/algorithm.md,
+    /// "The exponent's uncertainty"; 0 with the paper's scalar f).
+    double friction_exponent_std = none;
     // alarm and isolation
     EngineState state = EngineState::starting;
     std::uint32_t events = 0;

@@ -68,6 +68,10 @@ struct LearnerParams {
     /// operating-point changes, is used once it is this many of its standard errors from the
     /// shape's (docs/algorithm.md, "The law's exponent"). 0: the shape's exponent is kept.
     double exponent_resolved_sigmas = 0.0;
+    /// The standard uncertainty of the law's exponent where the data say nothing of it (one
+    /// operating point): the interval counts it (docs/algorithm.md, "The exponent's
+    /// uncertainty").
+    double exponent_prior_std = 0.0;
 };
 
 /// One sample as the learner sees it.
@@ -137,6 +141,11 @@ struct LearntState {
     /// without an operating-point change; docs/algorithm.md, "The law's exponent").
     double exponent_learnt = std::numeric_limits<double>::quiet_NaN();
     double exponent_learnt_std = std::numeric_limits<double>::quiet_NaN();
+    /// The standard uncertainty of the law's exponent in use, and the Reynolds number of the
+    /// level's last batch, about which an error of it turns the law (where it leaves the
+    /// level unchanged).
+    double exponent_std = 0.0;
+    double exponent_pivot_re = 1.0;
     double level_memory_batches = 0.0;  ///< the likeliest model's memory (0: all the data)
     double level_trend_weight = 0.0;    ///< the trend models' weight, 0–1
     double flow_offset_std = 0.0;       ///< standard uncertainty of δ at flow_offset_time_s...
@@ -247,6 +256,7 @@ class LeakFreeLearner {
     /// After a level batch closed: the exponent from the batches, and level_shifted_.
     void learn_exponent();
     void forget_exponent();  ///< the shape's exponent, none learnt
+    [[nodiscard]] double exponent_std() const;
     [[nodiscard]] const DriftingLevelFilter& level_in_use() const {
         return exponent_shift_ != 0.0 ? level_shifted_ : level_;
     }

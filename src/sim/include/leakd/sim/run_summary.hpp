@@ -51,6 +51,7 @@ struct RunSummary {
     std::optional<double> friction_exponent_shift;   ///< after the alarm, in use
     std::optional<double> friction_exponent_learnt;  ///< the data's, with its std
     std::optional<double> friction_exponent_learnt_std;
+    std::optional<double> friction_exponent_std;  ///< counted in the interval
     core::EngineState final_state = core::EngineState::starting;
     long samples = 0;
     double wall_s = 0.0;
