@@ -42,5 +42,8 @@ struct Group {
     [[nodiscard]] int isolated() const;
 };
 std::vector<Group> groups(const std::vector<sim::CaseResult>& results);
+/// A group points into `results`: a temporary would leave it dangling once the full expression
+/// ends (a range-for over groups(sweep(...)) read freed summaries), so keep the results named.
+std::vector<Group> groups(std::vector<sim::CaseResult>&& results) = delete;
 
 }  // namespace leakd::test

@@ -61,8 +61,9 @@ INSTANTIATE_TEST_SUITE_P(Plants, Targets,
 std::map<std::string, double> worst_errors(const char* scenario,
                                            const std::vector<std::string>& overrides, bool check) {
     std::map<std::string, double> w;
-    for (const auto& g : test::groups(
-             test::sweep(test::sim_config(overrides), scenario, 3, {10.0, 42.0, 75.0}, "1%,2%"))) {
+    const auto results =
+        test::sweep(test::sim_config(overrides), scenario, 3, {10.0, 42.0, 75.0}, "1%,2%");
+    for (const auto& g : test::groups(results)) {
         SCOPED_TRACE(g.leak + " at " + std::to_string(g.position_m) + " m");
         if (check) {
             EXPECT_EQ(g.false_alarms(), 0);
@@ -105,14 +106,32 @@ TEST(ConstantFriction, AtOneOperatingPointTheIntervalCountsTheExponentsUncertain
     ASSERT_TRUE(one.friction_exponent_std.has_value());
     EXPECT_EQ(*one.friction_exponent_std, 0.12);
     int covered = 0, isolated = 0;
-    for (const auto& g :
-         test::groups(test::sweep(test::sim_config({"detector.friction_law.exponent_std=0"}),
-                                  scenario, 3, {75.0}, "1%,2%"))) {
+    const auto uncounted = test::sweep(test::sim_config({"detector.friction_law.exponent_std=0"}),
+                                       scenario, 3, {75.0}, "1%,2%");
+    for (const auto& g : test::groups(uncounted)) {
         covered += g.covered();
         isolated += g.isolated();
     }
     EXPECT_GT(isolated, 0);
     EXPECT_LT(covered, isolated);
+}
+
+// An independent simulator's recording without noise (docs/algorithm.md, "Spikes"): the
+// reservoir's head constant from the first sample, the flows constant but for the leak's ramp.
+// No channel is stuck (all four were, and the run never left FAULT), and the leak is found and
+// placed as on a noisy plant, within its interval.
+TEST(NoiseFree, ASimulationWithoutNoiseIsNoStuckSensorAndItsLeaksArePlaced) {
+    const char* scenario = "config/scenarios/study/reservoir-demand-noise-off.yaml";
+    const auto results = test::sweep(test::sim_config(), scenario, 1, {10.0, 42.0, 75.0}, "1%,2%");
+    for (const auto& g : test::groups(results)) {
+        SCOPED_TRACE(g.leak + " at " + std::to_string(g.position_m) + " m");
+        ASSERT_EQ(g.runs.size(), 1u);
+        const sim::RunSummary& r = *g.runs.front();
+        EXPECT_TRUE(r.faults.empty()) << r.faults.front();
+        EXPECT_EQ(r.final_state, core::EngineState::isolated);
+        EXPECT_EQ(g.false_alarms(), 0);
+        EXPECT_EQ(g.covered(), 1);
+    }
 }
 
 // A leak that opens over ten minutes (docs/algorithm.md, "A step in the balance"): the
@@ -131,9 +150,10 @@ TEST(SlowLeak, ALeakOpeningOverTenMinutesIsFoundAndPlaced) {
         EXPECT_EQ(g.covered(), g.isolated());
     }
     int found_unguarded = 0, cases = 0;
-    for (const auto& g :
-         test::groups(test::sweep(test::sim_config({"detector.learning.balance_guard_sigmas=0"}),
-                                  scenario, 3, {10.0, 42.0, 75.0}, "1%"))) {
+    const auto unguarded =
+        test::sweep(test::sim_config({"detector.learning.balance_guard_sigmas=0"}), scenario, 3,
+                    {10.0, 42.0, 75.0}, "1%");
+    for (const auto& g : test::groups(unguarded)) {
         found_unguarded += g.detected();
         cases += static_cast<int>(g.runs.size());
     }
@@ -150,8 +170,8 @@ TEST(WarmingPipe, AnHoursLearntSlopeHoldsThePositionAndItsInterval) {
     const char* scenario = "config/scenarios/instruments/combined-1h.yaml";
     const std::vector<double> positions{10.0, 42.0, 75.0};
     double worst_two = 0.0;
-    for (const auto& g :
-         test::groups(test::sweep(test::sim_config(), scenario, 3, positions, "1%,2%"))) {
+    const auto results = test::sweep(test::sim_config(), scenario, 3, positions, "1%,2%");
+    for (const auto& g : test::groups(results)) {
         SCOPED_TRACE(g.leak + " at " + std::to_string(g.position_m) + " m");
         EXPECT_EQ(g.false_alarms(), 0);
         EXPECT_EQ(g.detected(), static_cast<int>(g.runs.size()));
@@ -160,9 +180,10 @@ TEST(WarmingPipe, AnHoursLearntSlopeHoldsThePositionAndItsInterval) {
         if (g.leak == "2%") worst_two = std::max(worst_two, g.mean_abs_error());
     }
     double worst_unresolved = 0.0;
-    for (const auto& g : test::groups(
-             test::sweep(test::sim_config({"detector.learning.level_slope_resolved_sigmas=0"}),
-                         scenario, 3, positions, "2%")))
+    const auto unresolved =
+        test::sweep(test::sim_config({"detector.learning.level_slope_resolved_sigmas=0"}), scenario,
+                    3, positions, "2%");
+    for (const auto& g : test::groups(unresolved))
         worst_unresolved = std::max(worst_unresolved, g.mean_abs_error());
     EXPECT_GT(worst_unresolved, worst_two + 0.3) << "the resolved slope made no difference";
 }
@@ -175,8 +196,8 @@ TEST(WarmingPipe, AnHoursLearntSlopeHoldsThePositionAndItsInterval) {
 TEST(WarmingPipe, AWarmingThatStopsAtTheLeakIsWithinTheInterval) {
     const char* scenario = "config/scenarios/instruments/warming-1h-stops.yaml";
     double worst_one = 0.0;
-    for (const auto& g :
-         test::groups(test::sweep(test::sim_config(), scenario, 3, {10.0, 42.0, 75.0}, "1%,2%"))) {
+    const auto results = test::sweep(test::sim_config(), scenario, 3, {10.0, 42.0, 75.0}, "1%,2%");
+    for (const auto& g : test::groups(results)) {
         SCOPED_TRACE(g.leak + " at " + std::to_string(g.position_m) + " m");
         EXPECT_EQ(g.detected(), static_cast<int>(g.runs.size()));
         EXPECT_EQ(g.covered(), g.isolated());
@@ -184,9 +205,10 @@ TEST(WarmingPipe, AWarmingThatStopsAtTheLeakIsWithinTheInterval) {
         if (g.leak == "1%") worst_one = std::max(worst_one, g.mean_abs_error());
     }
     double worst_three = 0.0;
-    for (const auto& g : test::groups(
-             test::sweep(test::sim_config({"detector.learning.level_slope_resolved_sigmas=3"}),
-                         scenario, 3, {10.0, 42.0, 75.0}, "1%")))
+    const auto doubted_less =
+        test::sweep(test::sim_config({"detector.learning.level_slope_resolved_sigmas=3"}), scenario,
+                    3, {10.0, 42.0, 75.0}, "1%");
+    for (const auto& g : test::groups(doubted_less))
         worst_three = std::max(worst_three, g.mean_abs_error());
     EXPECT_GT(worst_three, worst_one + 0.1) << "the wider doubt made no difference";
 }

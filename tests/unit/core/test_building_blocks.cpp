@@ -1,4 +1,6 @@
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -75,4 +77,43 @@ TEST(SignalValidator, StuckSpikeRange) {
     EXPECT_EQ(v.check(8.3, ChannelStatus::ok), ChannelStatus::ok);
     EXPECT_EQ(v.check(8.3, ChannelStatus::ok), ChannelStatus::stuck);
     EXPECT_EQ(v.check(8.31, ChannelStatus::ok), ChannelStatus::ok);
+}
+
+// docs/algorithm.md, "Spikes": a noisy signal that stops varying is stuck after stuck_samples;
+// a signal without noise (a simulation, a reservoir's head) repeats itself by nature: constant
+// from its first sample, or settling after a ramp, it is never stuck.
+int first_stuck(SignalValidator& v, const std::vector<double>& values) {
+    for (std::size_t i = 0; i < values.size(); ++i)
+        if (v.check(values[i], ChannelStatus::ok) == ChannelStatus::stuck)
+            return static_cast<int>(i);
+    return -1;
+}
+
+TEST(SignalValidator, ANoisySignalThatStopsIsStuckASignalWithoutNoiseNever) {
+    SignalCheckParams p;
+    p.stuck_samples = 85;
+    std::mt19937_64 rng(5);
+    std::normal_distribution<double> noise(0.0, 0.003);
+    std::vector<double> noisy;
+    for (int k = 0; k < 2000; ++k)
+        noisy.push_back(5.0 + noise(rng));
+    noisy.insert(noisy.end(), 200, noisy.back());
+    SignalValidator a(p);
+    // The 85th identical value (the last live one, index 1999, and 84 repeats of it).
+    EXPECT_EQ(first_stuck(a, noisy), 1999 + 84);
+    // Constant from the first sample, for an hour.
+    SignalValidator b(p);
+    EXPECT_EQ(first_stuck(b, std::vector<double>(30000, 5.0)), -1);
+    // Constant, a ramp of 300 samples on a DAQ's grid (a leak opening in a simulation), constant
+    // again. Before the ramp the learnt chance of a repeat made the limit outgrow the run; that
+    // run ended in a change, live, and after the ramp the limit is at least twice it.
+    std::vector<double> ramp(5000, 5.0);
+    for (int k = 1; k <= 300; ++k)
+        ramp.push_back(5.0 - 1e-4 * std::floor(0.5 * k));
+    ramp.insert(ramp.end(), 20000, ramp.back());
+    SignalValidator c(p);
+    EXPECT_EQ(first_stuck(c, ramp), -1);
+    // It has shown a live run of 4999 repeats: a stuck run must be twice as long.
+    EXPECT_GE(c.stuck_limit(), 2 * 5000);
+    EXPECT_EQ(a.stuck_limit(), 85);
 }

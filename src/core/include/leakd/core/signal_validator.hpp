@@ -31,6 +31,11 @@ struct SignalCheckParams {
     /// The learnt RMS step is taken as at least this fraction of the value: a noise-free signal
     /// (a simulation) has none, and its operating-point changes are no spikes.
     double spike_floor_fraction = 5e-4;
+    /// A run of identical values that ended in a change, not called stuck, shows what the live
+    /// signal does: the stuck limit is at least this many times the longest such run. A signal
+    /// without noise (a simulation, a reservoir's head) repeats itself for minutes between its
+    /// changes, a noisy one for a few samples.
+    double stuck_live_run_factor = 2.0;
 };
 
 class SignalValidator {
@@ -48,13 +53,23 @@ class SignalValidator {
 
         if (p_.stuck_samples > 0) {
             const bool repeat = has_last_ && v == last_raw_;
+            // A run that ends in a change without having been called stuck was the live
+            // signal's.
+            if (has_last_ && !repeat && !stuck_run_)
+                longest_live_run_ = std::max(longest_live_run_, repeats_);
+            if (!repeat) stuck_run_ = false;
             repeats_ = repeat ? repeats_ + 1 : 0;
             last_raw_ = v;
             has_last_ = true;
-            // How often the signal repeats itself when it is live, learnt from runs shorter than
-            // stuck_samples (a stuck run must not teach that sticking is normal).
-            if (repeats_ < p_.stuck_samples) learn_repeat(repeat);
-            if (repeats_ + 1 >= stuck_limit()) return ChannelStatus::stuck;
+            // How often the signal repeats itself when it is live, learnt from the runs not
+            // yet called stuck (a stuck run must not teach that sticking is normal). A signal
+            // constant from its first sample (a simulation without noise, a reservoir's head)
+            // so learns that it repeats itself, and its limit outgrows any run.
+            if (repeats_ + 1 < stuck_limit()) learn_repeat(repeat);
+            if (repeats_ + 1 >= stuck_limit()) {
+                stuck_run_ = true;
+                return ChannelStatus::stuck;
+            }
         }
         const double step = has_good_ ? v - last_good_ : 0.0;
         if (has_good_ && implausible(step)) {
@@ -76,13 +91,19 @@ class SignalValidator {
 
     /// Identical values in a row that make a stuck signal: stuck_samples, or more when the
     /// signal repeats itself (quantised, held by a slow poll): a run that a live signal with
-    /// the learnt chance p of repeating makes with a chance below 1e-9, ln(1e-9)/ln(p).
+    /// the learnt chance p of repeating makes with a chance below 1e-9, ln(1e-9)/ln(p); and at
+    /// least stuck_live_run_factor times the longest run the live signal has shown
+    /// (docs/algorithm.md, "Spikes").
     [[nodiscard]] int stuck_limit() const {
-        if (!(repeat_fraction_ > 0.0) || repeat_count_ < warmup_steps) return p_.stuck_samples;
+        const double live =
+            p_.stuck_live_run_factor * (static_cast<double>(longest_live_run_) + 1.0);
+        int limit = static_cast<int>(std::min(std::ceil(live), 1e9));
+        limit = std::max(limit, p_.stuck_samples);
+        if (!(repeat_fraction_ > 0.0) || repeat_count_ < warmup_steps) return limit;
         if (repeat_fraction_ >= 1.0) return std::numeric_limits<int>::max();
         const double n = std::log(1e-9) / std::log(repeat_fraction_);
         return n > 1e9 ? std::numeric_limits<int>::max()
-                       : std::max(p_.stuck_samples, static_cast<int>(std::ceil(n)));
+                       : std::max(limit, static_cast<int>(std::ceil(n)));
     }
 
     /// The learnt RMS step of the good values (0 before the warm-up).
@@ -93,6 +114,7 @@ class SignalValidator {
     void reset() {
         has_last_ = has_good_ = false;
         repeats_ = settle_run_ = 0;
+        stuck_run_ = false;
     }
 
     static constexpr std::size_t warmup_steps = 32;
@@ -110,6 +132,8 @@ class SignalValidator {
     std::size_t steps_ = 0;
     double repeat_fraction_ = 0.0;  ///< chance that a live sample repeats the last one
     std::size_t repeat_count_ = 0;
+    int longest_live_run_ = 0;  ///< repeats in the longest run that ended in a change, not stuck
+    bool stuck_run_ = false;    ///< the current run has been called stuck
 
     /// A step no physical signal makes in one sample: beyond max_step, or beyond spike_sigmas
     /// times the learnt RMS step (taken as at least spike_floor_fraction of the value).
