@@ -444,24 +444,22 @@ void Engine::raise_alarm(double t_s) {
         split_b_std_ = std::sqrt(shrink * b_var);
         const FrictionLaw law = use_law_ ? law_ : FrictionLaw::constant_f(friction_frozen_);
         const double offset = flow_offset(q_mean_);
-        // One operating point says nothing of how f follows the flow, and a leak moves the
-        // flows either side of it: an error of the exponent moves z (docs/algorithm.md, "The
-        // exponent's uncertainty"). Not for the paper's scalar f, which has no exponent.
-        exponent_std_ =
-            learnt && use_law_ && std::isfinite(learnt_.exponent_std) ? learnt_.exponent_std : 0.0;
         each_isolator([&](SteadyStateIsolator& i) {
             i.start(law, offset, rel, offset_std);
             if (learnt) i.set_uncertainty_dof(learnt_.level_dof, learnt_.offset_dof);
         });
+        // One operating point says nothing of how f follows the flow, and a leak moves the
+        // flows either side of it: an error of the exponent moves z (docs/algorithm.md, "The
+        // exponent's uncertainty"). Not for the paper's scalar f, which has no exponent. Set
+        // after the start above, which is the unturned law's; from here each_isolator feeds it.
+        exponent_std_ =
+            learnt && use_law_ && std::isfinite(learnt_.exponent_std) ? learnt_.exponent_std : 0.0;
         if (exponent_std_ != 0.0) {
-            // Turned about the level's last batch: there the level is what the data say.
+            // Turned about the level's last batch, where the level is what the data say. A
+            // shift already in use has that batch as its pivot too, so one pivot serves both.
             FrictionLaw turned = law;
-            const double shift = turned.exponent_shift;
-            const double pivot = learnt_.exponent_pivot_re;
-            // (Re/Re₁)^−s·(Re/Re₂)^−σ with one pivot: when s is already used its pivot is
-            // that batch's, so the two agree.
-            turned.exponent_shift = shift + exponent_std_;
-            turned.exponent_re = pivot;
+            turned.exponent_shift += exponent_std_;
+            turned.exponent_re = learnt_.exponent_pivot_re;
             steady_exponent_.start(turned, offset, rel, offset_std);
             if (learnt) steady_exponent_.set_uncertainty_dof(learnt_.level_dof, learnt_.offset_dof);
             steady_exponent_.set_offset_slope(split_b_, learnt_.flow);
