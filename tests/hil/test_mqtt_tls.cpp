@@ -10,6 +10,7 @@
 #include <chrono>
 #include <fstream>
 #include <functional>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -137,27 +138,38 @@ LeakdArgs secured(const TempDir& dir, const Pki& pki, int port, const std::strin
     return a;
 }
 
-TEST(MqttTls, TlsClientCertificateAndPasswordTheRetainedStateArrives) {
+/// A test's throw-away PKI and a broker that requires its client certificate and a password.
+class SecuredBroker : public testing::Test {
+  protected:
+    void SetUp() override {
+        ASSERT_FALSE(HasFatalFailure());  // the PKI's openssl commands
+        broker.emplace(bdir.path, true, pki.broker_security());
+        ASSERT_TRUE(broker->running())
+            << read_text(broker->log) << read_text(bdir / "mosquitto.out");
+    }
     Pki pki;
-    ASSERT_FALSE(testing::Test::HasFatalFailure());
     TempDir bdir, dir;
-    Broker broker(bdir.path, true, pki.broker_security());
-    ASSERT_TRUE(broker.running()) << read_text(broker.log) << read_text(bdir / "mosquitto.out");
+    std::optional<Broker> broker;
+};
+// Two suites: the refused ones run alone (on the real clock, tests/hil/CMakeLists.txt).
+class MqttTls : public SecuredBroker {};
+class MqttTlsRefused : public SecuredBroker {};
 
+TEST_F(MqttTls, TlsClientCertificateAndPasswordTheRetainedStateArrives) {
     // The broker enforces both: no password, or no client certificate, and nothing is received.
     Subscriber anonymous(
-        broker.port(), "leakd/#", "", true,
+        broker->port(), "leakd/#", "", true,
         {.ca_file = pki.ca, .cert_file = pki.client_cert, .key_file = pki.client_key});
-    Subscriber no_cert(broker.port(), "leakd/#", "", true,
+    Subscriber no_cert(broker->port(), "leakd/#", "", true,
                        {.username = user, .password = password, .ca_file = pki.ca});
-    Subscriber sub(broker.port(), "leakd/#", "", true, pki.subscriber());
-    ASSERT_TRUE(wait_for([&] { return sub.subscribed(); }, 10)) << read_text(broker.log);
-    ASSERT_TRUE(wait_for([&] { return anonymous.connack() > 0; }, 10)) << read_text(broker.log);
+    Subscriber sub(broker->port(), "leakd/#", "", true, pki.subscriber());
+    ASSERT_TRUE(wait_for([&] { return sub.subscribed(); }, 10)) << read_text(broker->log);
+    ASSERT_TRUE(wait_for([&] { return anonymous.connack() > 0; }, 10)) << read_text(broker->log);
     EXPECT_EQ(anonymous.connack(), 5) << "not authorised";
 
     // The password from a file (mqtt.password_file), as a plant would keep it.
     write_file(dir / "mqtt-password", password + "\n");
-    Leakd d(dir, secured(dir, pki, broker.port(), pki.ca,
+    Leakd d(dir, secured(dir, pki, broker->port(), pki.ca,
                          "mqtt.password_file=" + (dir / "mqtt-password"), false));
     ASSERT_TRUE(wait_for(
         [&] {
@@ -166,7 +178,7 @@ TEST(MqttTls, TlsClientCertificateAndPasswordTheRetainedStateArrives) {
                    !of_kind(m, "status", "main-2").empty();
         },
         30))
-        << read_text(d.log) << read_text(broker.log);
+        << read_text(d.log) << read_text(broker->log);
     const auto state = of_kind(sub.messages(), "state", "main-2").back();
     EXPECT_EQ(state.topic, "leakd/north/main-2/state");
     EXPECT_EQ(state.json["type"], "state");
@@ -176,12 +188,12 @@ TEST(MqttTls, TlsClientCertificateAndPasswordTheRetainedStateArrives) {
     EXPECT_TRUE(s["mqtt"]["connected"].get<bool>()) << s["mqtt"].dump();
     EXPECT_EQ(s["mqtt"]["last_error"], "") << s["mqtt"].dump();
     EXPECT_THAT(read_text(d.log),
-                HasSubstr("MQTT: connected to 127.0.0.1:" + std::to_string(broker.port()) +
+                HasSubstr("MQTT: connected to 127.0.0.1:" + std::to_string(broker->port()) +
                           " as leakd-north-main-2"));
 
     // Retained: a subscriber that comes later (TLS and credentials too) gets the state at once.
-    Subscriber late(broker.port(), "leakd/north/main-2/state", "", true, pki.subscriber());
-    ASSERT_TRUE(wait_for([&] { return !late.messages().empty(); }, 10)) << read_text(broker.log);
+    Subscriber late(broker->port(), "leakd/north/main-2/state", "", true, pki.subscriber());
+    ASSERT_TRUE(wait_for([&] { return !late.messages().empty(); }, 10)) << read_text(broker->log);
     EXPECT_TRUE(late.messages().front().retained);
     EXPECT_EQ(late.messages().front().json["pipeline"], "main-2");
     EXPECT_TRUE(late.messages().front().json["state"].is_string());
@@ -241,22 +253,17 @@ LeakdArgs with_short_warmup(LeakdArgs a) {
     return a;
 }
 
-TEST(MqttTlsRefused, AWrongPasswordIsRefusedLeakdRunsOnAndSaysWhy) {
-    Pki pki;
-    ASSERT_FALSE(testing::Test::HasFatalFailure());
-    TempDir bdir, dir;
-    Broker broker(bdir.path, true, pki.broker_security());
-    ASSERT_TRUE(broker.running()) << read_text(broker.log);
-    Leakd d(dir, with_short_warmup(secured(dir, pki, broker.port(), pki.ca,
+TEST_F(MqttTlsRefused, AWrongPasswordIsRefusedLeakdRunsOnAndSaysWhy) {
+    Leakd d(dir, with_short_warmup(secured(dir, pki, broker->port(), pki.ca,
                                            "mqtt.password=not the password", true)));
     refused_but_running(
         d,
-        "MQTT: cannot connect to 127.0.0.1:" + std::to_string(broker.port()) +
+        "MQTT: cannot connect to 127.0.0.1:" + std::to_string(broker->port()) +
             " (refused: Connection Refused: not authorised. (check mqtt.username '" + user +
             "' and its password, and the broker's ACL))",
         "not authorised");
     // The broker saw the attempts, again and again: leakd keeps trying.
-    const std::string blog = read_text(broker.log);
+    const std::string blog = read_text(broker->log);
     std::size_t n = 0;
     for (auto p = blog.find("not authorised"); p != std::string::npos;
          p = blog.find("not authorised", p + 1))
@@ -264,23 +271,18 @@ TEST(MqttTlsRefused, AWrongPasswordIsRefusedLeakdRunsOnAndSaysWhy) {
     EXPECT_GE(n, 5u) << blog;
 }
 
-TEST(MqttTlsRefused, ACaThatDidNotSignTheBrokerIsATlsErrorLeakdRunsOn) {
-    Pki pki;
-    ASSERT_FALSE(testing::Test::HasFatalFailure());
-    TempDir bdir, dir;
-    Broker broker(bdir.path, true, pki.broker_security());
-    ASSERT_TRUE(broker.running()) << read_text(broker.log);
-    Leakd d(dir, with_short_warmup(secured(dir, pki, broker.port(), pki.other_ca,
+TEST_F(MqttTlsRefused, ACaThatDidNotSignTheBrokerIsATlsErrorLeakdRunsOn) {
+    Leakd d(dir, with_short_warmup(secured(dir, pki, broker->port(), pki.other_ca,
                                            "mqtt.password=" + password, true)));
     refused_but_running(d,
-                        "MQTT: cannot connect to 127.0.0.1:" + std::to_string(broker.port()) +
+                        "MQTT: cannot connect to 127.0.0.1:" + std::to_string(broker->port()) +
                             " (TLS error: error:0A000086:SSL routines::certificate verify "
                             "failed; the broker's certificate is not signed by "
                             "mqtt.tls.ca_file (" +
                             pki.other_ca + ") or does not name 127.0.0.1)",
                         "certificate verify failed");
     // Not one CONNECT got through to the broker.
-    EXPECT_THAT(read_text(broker.log), testing::Not(HasSubstr("as leakd-north-main-2")));
+    EXPECT_THAT(read_text(broker->log), testing::Not(HasSubstr("as leakd-north-main-2")));
 }
 
 TEST(MqttTlsCheckConfig, AnUnreadablePasswordFileStopsLeakdNamingTheFile) {
