@@ -121,16 +121,24 @@ TEST(ConstantFriction, AtOneOperatingPointTheIntervalCountsTheExponentsUncertain
 // No channel is stuck (all four were, and the run never left FAULT), and the leak is found and
 // placed as on a noisy plant, within its interval.
 TEST(NoiseFree, ASimulationWithoutNoiseIsNoStuckSensorAndItsLeaksArePlaced) {
-    const char* scenario = "config/scenarios/study/reservoir-demand-noise-off.yaml";
-    const auto results = test::sweep(test::sim_config(), scenario, 1, {10.0, 42.0, 75.0}, "1%,2%");
-    for (const auto& g : test::groups(results)) {
-        SCOPED_TRACE(g.leak + " at " + std::to_string(g.position_m) + " m");
-        ASSERT_EQ(g.runs.size(), 1u);
-        const sim::RunSummary& r = *g.runs.front();
-        EXPECT_TRUE(r.faults.empty()) << r.faults.front();
-        EXPECT_EQ(r.final_state, core::EngineState::isolated);
-        EXPECT_EQ(g.false_alarms(), 0);
-        EXPECT_EQ(g.covered(), 1);
+    // TSNet's set-up at one flow, and experiment 1 with its pump step: in the second the DAQ's
+    // rounding is all the measurement's error, and the interval counts it in full (the bias's
+    // every harmonic: docs/algorithm.md, "The heads' resolution"); with the first harmonic
+    // alone the 1 % leak at 10 m was 0.71 m off, outside its 0.62 m.
+    for (const char* scenario : {"config/scenarios/study/reservoir-demand-noise-off.yaml",
+                                 "config/scenarios/study/noise-off.yaml"}) {
+        SCOPED_TRACE(scenario);
+        const auto results =
+            test::sweep(test::sim_config(), scenario, 1, {10.0, 42.0, 75.0}, "1%,2%");
+        for (const auto& g : test::groups(results)) {
+            SCOPED_TRACE(g.leak + " at " + std::to_string(g.position_m) + " m");
+            ASSERT_EQ(g.runs.size(), 1u);
+            const sim::RunSummary& r = *g.runs.front();
+            EXPECT_TRUE(r.faults.empty()) << r.faults.front();
+            EXPECT_EQ(r.final_state, core::EngineState::isolated);
+            EXPECT_EQ(g.false_alarms(), 0);
+            EXPECT_EQ(g.covered(), 1);
+        }
     }
 }
 

@@ -29,6 +29,24 @@ ResolutionEstimator::ResolutionEstimator(double time_constant_samples)
     : weight_(1.0 / std::max(1.0, time_constant_samples)) {
     for (std::size_t i = 0; i < table_size; ++i)
         v_[i] = rounded_variance(r_step * static_cast<double>(i + 1));
+    for (std::size_t i = 0; i <= table_size; ++i)
+        g_[i] = harmonics(r_step * static_cast<double>(i));
+}
+
+double ResolutionEstimator::harmonics(double r) {
+    const double a = 4.0 * std::numbers::pi * std::numbers::pi * r * r;
+    if (a > 15.0) return std::exp(-0.5 * a);  // the second harmonic's square e^-45 of the first's
+    // The terms fall as 1/k² at worst (r = 0): 10 000 of them, and the rest, Σ_{k>K} 1/k²
+    // ≈ 1/(K + 1/2), bounded by its value without noise.
+    constexpr int terms = 10000;
+    double sum = 0.0;
+    for (int k = 1; k <= terms; ++k) {
+        const double kk = static_cast<double>(k) * static_cast<double>(k);
+        const double t = std::exp(-a * kk) / kk;
+        sum += t;
+        if (t < 1e-17 * sum) return std::sqrt(sum);
+    }
+    return std::sqrt(sum + std::exp(-a * terms * terms) / (terms + 0.5));
 }
 
 void ResolutionEstimator::clear() {

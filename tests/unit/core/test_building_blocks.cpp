@@ -117,3 +117,48 @@ TEST(SignalValidator, ANoisySignalThatStopsIsStuckASignalWithoutNoiseNever) {
     EXPECT_GE(c.stuck_limit(), 2 * 5000);
     EXPECT_EQ(a.stuck_limit(), 85);
 }
+
+// docs/algorithm.md, "Spikes": a simulation without noise, steady for only 200 samples, then a
+// water hammer that dies away over thousands of samples to its last digit (1e-6) and stays
+// there. Its changes were many per sample (the learnt chance of a repeat is small) and its one
+// live run was short, so the run after it outgrew the limit: stuck. Its last changes died away
+// to far below its own RMS change: it has settled, and is never stuck. A noisy signal that
+// freezes, and one that freezes just after a transient, still are.
+std::vector<double> settling(int steady, int transient, int after) {
+    std::vector<double> v(static_cast<std::size_t>(steady), 2.0);
+    for (int k = 0; k < transient; ++k) {
+        const double x = 2.0 - 0.2 + 0.5 * std::exp(-k / 400.0) * std::cos(0.7 * k);
+        v.push_back(std::round(x * 1e6) / 1e6);
+    }
+    v.insert(v.end(), static_cast<std::size_t>(after), v.back());
+    return v;
+}
+
+TEST(SignalValidator, ASignalWithoutNoiseSettledAfterATransientIsNotStuck) {
+    SignalCheckParams p;
+    p.stuck_samples = 85;
+    const std::vector<double> v = settling(200, 8000, 30000);
+    // It settles to its last digit: 0.5·e^(−k/400) < 5e-7 beyond k ≈ 5 500.
+    ASSERT_EQ(v[200 + 7999], v[200 + 6500]);
+    SignalValidator a(p);
+    EXPECT_EQ(first_stuck(a, v), -1);
+    EXPECT_TRUE(a.settled());
+    // Without the rule (settle_fraction 0) it was stuck soon after it settled.
+    p.settle_fraction = 0.0;
+    SignalValidator b(p);
+    const int stuck = first_stuck(b, v);
+    EXPECT_GT(stuck, 200 + 5000);
+    EXPECT_LT(stuck, 200 + 8000 + 500);
+    // A noisy signal that freezes right after such a transient: its last changes were its
+    // noise's, so it is stuck after stuck_samples.
+    p.settle_fraction = 0.1;
+    std::vector<double> noisy = settling(200, 3000, 0);
+    std::mt19937_64 rng(3);
+    std::normal_distribution<double> noise(0.0, 0.003);
+    for (auto& x : noisy)
+        x += noise(rng);
+    noisy.insert(noisy.end(), 500, noisy.back());
+    SignalValidator c(p);
+    EXPECT_EQ(first_stuck(c, noisy), 200 + 3000 - 1 + 84);
+    EXPECT_FALSE(c.settled());
+}

@@ -34,7 +34,37 @@ TEST(ResolutionEstimator, ARoundedSignalShowsItsStepAndItsNoise) {
         0.01 / std::numbers::pi * std::exp(-2.0 * std::numbers::pi * std::numbers::pi * 0.09);
     EXPECT_NEAR(b, 5.39e-4, 1e-6);
     EXPECT_GE(r.mean_bias(), b);
-    EXPECT_LE(r.mean_bias(), 0.01 / std::numbers::pi);
+    EXPECT_LE(r.mean_bias(), 0.01 / std::sqrt(6.0));
+}
+
+TEST(ResolutionEstimator, WithoutNoiseTheBiasIsTheSawtoothsAllItsHarmonicsCounted) {
+    // harmonics(r) = √(Σ exp(−4π²k²r²)/k²). r = 0: √(π²/6). r = 0.1, by hand, a = 0.394784:
+    // e^−a = 0.673825, e^−4a/4 = 0.051538, e^−9a/9 = 0.003182, e^−16a/16 = 0.000113 (the rest
+    // below 2e-7): √0.728658 = 0.853615, against the first harmonic's e^−a/2 = 0.820869. At
+    // r = 0.2 the first harmonic is all but 0.11 % of it.
+    EXPECT_NEAR(ResolutionEstimator::harmonics(0.0), std::numbers::pi / std::sqrt(6.0), 1e-4);
+    EXPECT_NEAR(ResolutionEstimator::harmonics(0.1), 0.853615, 2e-6);
+    const double first = std::exp(-2.0 * std::numbers::pi * std::numbers::pi * 0.04);
+    EXPECT_NEAR(ResolutionEstimator::harmonics(0.2), first, 1.2e-3 * first);
+    EXPECT_GT(ResolutionEstimator::harmonics(0.2), first);
+    EXPECT_DOUBLE_EQ(ResolutionEstimator::harmonics(1.5),
+                     std::exp(-2.0 * std::numbers::pi * std::numbers::pi * 2.25));
+    // A signal without noise read over the true values across one step: its mean's error is
+    // the rounding's own, a sawtooth, RMS q/√12 over the true value, and the bias's amplitude
+    // √2 times that, q/√6 (the first harmonic alone, q/π, fell 22 % short).
+    ResolutionEstimator r(5000.0);
+    const double q = 0.01;
+    double ss = 0.0;
+    constexpr int offsets = 200;
+    for (int j = 0; j < offsets; ++j) {
+        const double truth = 7.3 + q * (j + 0.5) / offsets;
+        for (int k = 0; k < 100; ++k)
+            r.add(rounded(truth, q));
+        ss += std::pow(rounded(truth, q) - truth, 2);
+    }
+    const double rms = std::sqrt(ss / offsets);
+    EXPECT_NEAR(rms, q / std::sqrt(12.0), 1e-5);
+    EXPECT_NEAR(r.mean_bias() / std::numbers::sqrt2, rms, 0.03 * rms);
 }
 
 TEST(ResolutionEstimator, TheBiasBoundsTheMeansErrorOverTheTrueValue) {
@@ -81,8 +111,8 @@ TEST(ResolutionEstimator, ReadingsThroughMilliampsAreNotSteps) {
     }
     EXPECT_NEAR(r.step(), 0.01, 1e-9);
     // Held for 100 readings between the steps (no noise): σ ≈ 0 and the bias is nearly the
-    // largest, q/π.
-    EXPECT_NEAR(r.mean_bias(), 0.01 / std::numbers::pi, 2e-4);
+    // sawtooth's, q/√6.
+    EXPECT_NEAR(r.mean_bias(), 0.01 / std::sqrt(6.0), 4e-4);
 }
 
 TEST(ResolutionEstimator, NothingBeforeEnoughSteps) {

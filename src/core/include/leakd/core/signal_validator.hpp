@@ -8,6 +8,7 @@
 // (docs/algorithm.md, "Spikes").
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -36,6 +37,11 @@ struct SignalCheckParams {
     /// without noise (a simulation, a reservoir's head) repeats itself for minutes between its
     /// changes, a noisy one for a few samples.
     double stuck_live_run_factor = 2.0;
+    /// A run that follows settle_changes changes each at most this fraction of the signal's
+    /// learnt RMS change is a signal without noise that has settled after a transient (a
+    /// simulation's water hammer dying away to its last digit), not a stuck one: a noisy
+    /// signal that freezes does so after changes of its noise's size. 0 = off.
+    double settle_fraction = 0.1;
 };
 
 class SignalValidator {
@@ -57,6 +63,7 @@ class SignalValidator {
             // signal's.
             if (has_last_ && !repeat && !stuck_run_)
                 longest_live_run_ = std::max(longest_live_run_, repeats_);
+            if (has_last_ && !repeat) learn_change(v - last_raw_);
             if (!repeat) stuck_run_ = false;
             repeats_ = repeat ? repeats_ + 1 : 0;
             last_raw_ = v;
@@ -66,7 +73,7 @@ class SignalValidator {
             // constant from its first sample (a simulation without noise, a reservoir's head)
             // so learns that it repeats itself, and its limit outgrows any run.
             if (repeats_ + 1 < stuck_limit()) learn_repeat(repeat);
-            if (repeats_ + 1 >= stuck_limit()) {
+            if (repeats_ + 1 >= stuck_limit() && !settled_) {
                 stuck_run_ = true;
                 return ChannelStatus::stuck;
             }
@@ -111,13 +118,20 @@ class SignalValidator {
         return steps_ >= warmup_steps ? std::sqrt(ms_step_) : 0.0;
     }
 
+    /// The last run followed changes that died away to far below the signal's own: a signal
+    /// without noise that has settled (it is not called stuck).
+    [[nodiscard]] bool settled() const { return settled_; }
+
     void reset() {
         has_last_ = has_good_ = false;
         repeats_ = settle_run_ = 0;
-        stuck_run_ = false;
+        stuck_run_ = settled_ = false;
     }
 
     static constexpr std::size_t warmup_steps = 32;
+    /// How many of the last changes must have died away for a run to be a settled one: for
+    /// white noise, all four below a tenth of its RMS change has a chance of about 4e-5.
+    static constexpr std::size_t settle_changes = 4;
 
   private:
     SignalCheckParams p_;
@@ -134,6 +148,10 @@ class SignalValidator {
     std::size_t repeat_count_ = 0;
     int longest_live_run_ = 0;  ///< repeats in the longest run that ended in a change, not stuck
     bool stuck_run_ = false;    ///< the current run has been called stuck
+    double ms_change_ = 0.0;    ///< mean square of the raw signal's changes (repeats not counted)
+    std::size_t changes_ = 0;
+    std::array<double, settle_changes> last_changes_{};  ///< |change|, the latest ones
+    bool settled_ = false;  ///< the present run follows changes that died away
 
     /// A step no physical signal makes in one sample: beyond max_step, or beyond spike_sigmas
     /// times the learnt RMS step (taken as at least spike_floor_fraction of the value).
@@ -153,16 +171,30 @@ class SignalValidator {
         repeat_fraction_ += w * ((repeat ? 1.0 : 0.0) - repeat_fraction_);
     }
 
-    void learn_step(double step) {
-        // A plain mean over the warm-up, then exponentially weighted, each square clipped at
-        // 3² times the mean square (/0.9707, the clipped mean square of a Gaussian), so that
-        // a transient moves it little and a lasting rise of the noise still raises it.
-        ++steps_;
-        double sq = step * step;
-        if (steps_ > warmup_steps) sq = std::min(sq, 9.0 * ms_step_) / 0.9707;
+    /// One change of the raw value: its square joins the mean square as learn_step's do (a
+    /// spike's moves it little), and whether the latest settle_changes changes were all below
+    /// settle_fraction of the RMS change before them decides `settled_`.
+    void learn_change(double change) {
+        const double a = std::abs(change);
+        const double rms = std::sqrt(ms_change_);
+        last_changes_[changes_ % settle_changes] = a;
+        learn_square(a * a, ms_change_, changes_);
+        const double largest = *std::max_element(last_changes_.begin(), last_changes_.end());
+        settled_ = p_.settle_fraction > 0.0 && changes_ > warmup_steps + settle_changes &&
+                   largest <= p_.settle_fraction * rms;
+    }
+
+    void learn_step(double step) { learn_square(step * step, ms_step_, steps_); }
+
+    /// A plain mean over the warm-up, then exponentially weighted, each square clipped at 3²
+    /// times the mean square (/0.9707, the clipped mean square of a Gaussian), so that a
+    /// transient moves it little and a lasting rise of the noise still raises it.
+    void learn_square(double sq, double& mean_square, std::size_t& count) const {
+        ++count;
+        if (count > warmup_steps) sq = std::min(sq, 9.0 * mean_square) / 0.9707;
         const double w = std::max(1.0 / std::max(p_.learn_time_constant_samples, 1.0),
-                                  1.0 / static_cast<double>(steps_));
-        ms_step_ += w * (sq - ms_step_);
+                                  1.0 / static_cast<double>(count));
+        mean_square += w * (sq - mean_square);
     }
 };
 
