@@ -63,7 +63,7 @@ class ResolutionEstimator {
     void clear();
 
     /// √(Σ_k exp(−4π²k²r²)/k²), k ≥ 1: the bias's amplitude over q/π for noise r = σ/q
-    /// (π/√6 at r = 0; exp(−2π²r²), the first harmonic's, within 0.2 % from r = 0.2).
+    /// (π/√6 at r = 0; exp(−2π²r²), the first harmonic's, within 0.11 % from r = 0.2).
     static double harmonics(double r);
 
     /// Number of points of the table of V(r), r = σ/q from r_step to 1.

@@ -60,10 +60,11 @@ class SignalValidator {
         if (p_.stuck_samples > 0) {
             const bool repeat = has_last_ && v == last_raw_;
             // A run that ends in a change without having been called stuck was the live
-            // signal's.
-            if (has_last_ && !repeat && !stuck_run_)
-                longest_live_run_ = std::max(longest_live_run_, repeats_);
-            if (has_last_ && !repeat) learn_change(v - last_raw_);
+            // signal's; every change also tells the size of the signal's changes (settling).
+            if (has_last_ && !repeat) {
+                if (!stuck_run_) longest_live_run_ = std::max(longest_live_run_, repeats_);
+                learn_change(v - last_raw_);
+            }
             if (!repeat) stuck_run_ = false;
             repeats_ = repeat ? repeats_ + 1 : 0;
             last_raw_ = v;
