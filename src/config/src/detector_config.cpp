@@ -20,6 +20,13 @@ core::SignalCheckParams load_check(YamlMap m) {
     p.spike_sigmas = m.number("spike_sigmas", 0.0, Range::non_negative());
     p.spike_floor_fraction =
         m.number("spike_floor_fraction", p.spike_floor_fraction, Range::non_negative());
+    p.learn_time_constant_samples = m.number(
+        "learn_time_constant_samples", p.learn_time_constant_samples, Range::closed(1.0, 1e9));
+    p.stuck_live_run_factor =
+        m.number("stuck_live_run_factor", p.stuck_live_run_factor, Range::closed(1.0, 1e6));
+    p.settle_fraction = m.number("settle_fraction", p.settle_fraction, Range::unit());
+    p.settle_changes = static_cast<int>(m.integer("settle_changes", p.settle_changes, 1,
+                                                  core::SignalCheckParams::max_settle_changes));
     m.finish();
     return p;
 }

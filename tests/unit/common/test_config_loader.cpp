@@ -231,6 +231,35 @@ TEST(ConfigLoader, TheOffsetsSplitAfterTheAlarmIsOnByDefault) {
                       "flow_offset_split: half"));
 }
 
+TEST(ConfigLoader, TheSignalChecksSettlingAndStuckKeysHaveDefaultsAndRanges) {
+    const std::string line =
+        "h_out: {min: -0.5, max: 7.5, max_step: 1.0, spike_samples: 5, stuck_samples: 85";
+    const std::string pattern =
+        "h_out: \\{min: -0\\.5, max: 7\\.5, max_step: 1\\.0, spike_samples: 5, stuck_samples: 85";
+    const auto d = parse_config(prototype_text(), "test.yaml").engine.checks[3];
+    EXPECT_DOUBLE_EQ(d.settle_fraction, 0.1);
+    EXPECT_EQ(d.settle_changes, 4);
+    EXPECT_DOUBLE_EQ(d.stuck_live_run_factor, 2.0);
+    EXPECT_DOUBLE_EQ(d.learn_time_constant_samples, 1000.0);
+    const auto c = parse_config(
+        with_line(pattern, line + ", settle_fraction: 0.05, settle_changes: 6, "
+                                  "stuck_live_run_factor: 3, learn_time_constant_samples: 500"),
+        "test.yaml");
+    const auto& h = c.engine.checks[3];
+    EXPECT_DOUBLE_EQ(h.settle_fraction, 0.05);
+    EXPECT_EQ(h.settle_changes, 6);
+    EXPECT_DOUBLE_EQ(h.stuck_live_run_factor, 3.0);
+    EXPECT_DOUBLE_EQ(h.learn_time_constant_samples, 500.0);
+    // More changes than the validator keeps, a factor below one, a fraction above one: refused.
+    for (const std::string bad : {"settle_changes: 17", "stuck_live_run_factor: 0.5",
+                                  "settle_fraction: 1.5", "learn_time_constant_samples: 0"}) {
+        const std::string text = with_line(pattern, line + ", " + bad);
+        const auto e = error_of(text);
+        EXPECT_EQ(e.key(), "detector.checks.h_out." + bad.substr(0, bad.find(':'))) << bad;
+        EXPECT_EQ(e.where().line, line_of(text, bad)) << bad;
+    }
+}
+
 TEST(ConfigLoader, PositionsMustIncrease) {
     const auto e = error_of(with_line("\\{real_m: 32\\.45, equivalent_m: 42\\.0\\}",
                                       "{real_m: 12.0, equivalent_m: 42.0}"));

@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <span>
 
 #include "leakd/core/sample.hpp"
 
@@ -42,6 +43,11 @@ struct SignalCheckParams {
     /// simulation's water hammer dying away to its last digit), not a stuck one: a noisy
     /// signal that freezes does so after changes of its noise's size. 0 = off.
     double settle_fraction = 0.1;
+    /// How many of the last changes must have died away for a run to be a settled one: for
+    /// white noise, all four below a tenth of its RMS change has a chance of about 4e-5.
+    /// 1 to max_settle_changes.
+    int settle_changes = 4;
+    static constexpr int max_settle_changes = 16;
 };
 
 class SignalValidator {
@@ -130,9 +136,6 @@ class SignalValidator {
     }
 
     static constexpr std::size_t warmup_steps = 32;
-    /// How many of the last changes must have died away for a run to be a settled one: for
-    /// white noise, all four below a tenth of its RMS change has a chance of about 4e-5.
-    static constexpr std::size_t settle_changes = 4;
 
   private:
     SignalCheckParams p_;
@@ -151,7 +154,8 @@ class SignalValidator {
     bool stuck_run_ = false;    ///< the current run has been called stuck
     double ms_change_ = 0.0;    ///< mean square of the raw signal's changes (repeats not counted)
     std::size_t changes_ = 0;
-    std::array<double, settle_changes> last_changes_{};  ///< |change|, the latest ones
+    /// |change|, the latest settle_changes of them (a fixed array: check() never allocates).
+    std::array<double, SignalCheckParams::max_settle_changes> last_changes_{};
     bool settled_ = false;  ///< the present run follows changes that died away
 
     /// A step no physical signal makes in one sample: beyond max_step, or beyond spike_sigmas
@@ -178,10 +182,13 @@ class SignalValidator {
     void learn_change(double change) {
         const double a = std::abs(change);
         const double rms = std::sqrt(ms_change_);
-        last_changes_[changes_ % settle_changes] = a;
+        const auto n = static_cast<std::size_t>(
+            std::clamp(p_.settle_changes, 1, SignalCheckParams::max_settle_changes));
+        last_changes_[changes_ % n] = a;
         learn_square(a * a, ms_change_, changes_);
-        const double largest = *std::max_element(last_changes_.begin(), last_changes_.end());
-        settled_ = p_.settle_fraction > 0.0 && changes_ > warmup_steps + settle_changes &&
+        const auto latest = std::span(last_changes_).first(n);
+        const double largest = *std::max_element(latest.begin(), latest.end());
+        settled_ = p_.settle_fraction > 0.0 && changes_ > warmup_steps + n &&
                    largest <= p_.settle_fraction * rms;
     }
 
