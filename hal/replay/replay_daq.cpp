@@ -31,14 +31,20 @@ core::ChannelStatus replayed(core::ChannelStatus recorded) noexcept {
 
 }  // namespace
 
-ReplayDaq::ReplayDaq(std::string path, double sample_period_s)
-    : path_(std::move(path)), expected_period_s_(sample_period_s) {}
+ReplayDaq::ReplayDaq(std::string path, double sample_period_s, bool resample, double max_gap_s)
+    : path_(std::move(path)),
+      expected_period_s_(sample_period_s),
+      resample_(resample),
+      max_gap_s_(max_gap_s) {}
 
 void ReplayDaq::configure() {
     if (path_.empty())
         throw DaqError("replay: no recording given (daq.replay.input, or leaksim's --input)");
     try {
-        reader_ = std::make_unique<common::RecordingReader>(path_, expected_period_s_);
+        reader_ = std::make_unique<common::RecordingReader>(
+            path_, expected_period_s_,
+            resample_ ? common::RecordingReader::Timing::resampled
+                      : common::RecordingReader::Timing::checked);
     } catch (const common::RecordingError& e) {
         throw DaqError(std::string("replay: ") + e.what());
     }
@@ -85,6 +91,18 @@ IoResult ReplayDaq::read(InputFrame& in) noexcept {
         return {IoStatus::failed, ENODATA};
     }
     in.engineering = true;
+    // A jump beyond max_gap_s is no gap a recorder leaves but two recordings joined (or a
+    // corrupt time): replaying it as missing samples would take as long as the jump.
+    if (has_last_t_ && next_.t_s - last_row_t_s_ > max_gap_s_) {
+        has_next_ = false;
+        broken_ = true;
+        error_.set(
+            "replay: %s:%zu: t_s: the time jumps by %.6g s from the row before (more than "
+            "daq.replay.max_gap_s, %.6g s); replay the rows before and after it as two recordings",
+            path_.c_str(), next_.line, next_.t_s - last_row_t_s_, max_gap_s_);
+        ++counters_.read_failures;
+        return {IoStatus::bad_input, EINVAL};
+    }
     // A period of the recording well beyond its own (a doubled period: a sample the recorder
     // missed) is a gap: one failed sample per missing period, the engine bridges or faults as
     // for a failed read, and the row waits. Within ±50 % the row's own time is used (jitter).
@@ -108,6 +126,7 @@ IoResult ReplayDaq::read(InputFrame& in) noexcept {
     }
     in.t_s = next_.t_s;
     last_t_s_ = next_.t_s;
+    last_row_t_s_ = next_.t_s;
     has_last_t_ = true;
     in.values = {next_.q_in_m3s, next_.q_out_m3s, next_.h_in_m, next_.h_out_m};
     for (std::size_t i = 0; i < input_count; ++i)

@@ -14,7 +14,8 @@ std::unique_ptr<Daq> create(const common::Config& config) {
     if (s.input.empty())
         throw common::ConfigError({config.path, 0, 0}, "daq.replay.input",
                                   "the replay driver needs a recording to play");
-    return std::make_unique<ReplayDaq>(s.input, config.engine.sample_period_s);
+    return std::make_unique<ReplayDaq>(s.input, config.engine.sample_period_s, s.resample,
+                                       s.max_gap_s);
 }
 
 }  // namespace

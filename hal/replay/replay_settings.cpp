@@ -9,6 +9,8 @@ void read(common::YamlMap& m, common::DaqConfig& daq, const common::DaqReadConte
     ReplaySettings s;
     if (auto r = m.optional_map("replay")) {
         s.input = common::resolve_config_path(context.config_file, r->string("input", ""));
+        s.resample = r->boolean("resample", false);
+        s.max_gap_s = r->number("max_gap_s", s.max_gap_s, common::Range::positive());
         r->finish();
     }
     daq.driver_settings[ReplaySettings::driver] = s;

@@ -12,7 +12,7 @@ endfunction()
 leakd_add_test(test_hil_accuracy SOURCES test_accuracy.cpp hil_support.cpp LIBS leakd_sim LABELS hil)
 leakd_add_test(test_hil_targets SOURCES test_targets.cpp hil_support.cpp LIBS leakd_sim LABELS long)
 leakd_add_test(test_hil_real_bench SOURCES test_real_bench.cpp LIBS leakd_sim LABELS hil)
-leakd_add_test(test_hil_tsnet_replay SOURCES test_tsnet_replay.cpp LIBS leakd_sim LABELS hil)
+leakd_add_test(test_hil_tsnet_replay SOURCES test_tsnet_replay.cpp LIBS leakd_sim leakd_hal_replay LABELS hil)
 leakd_add_test(test_hil_long_line SOURCES test_long_line.cpp hil_support.cpp LIBS leakd_sim LABELS hil)
 leakd_add_test(test_hil_recorded_temperatures SOURCES test_recorded_temperatures.cpp hil_support.cpp
                LIBS leakd_sim LABELS hil)

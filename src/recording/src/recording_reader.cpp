@@ -72,8 +72,12 @@ double& slot(RecordingRow& r, std::size_t i) {
 
 }  // namespace
 
-RecordingReader::RecordingReader(const std::string& path, double expected_period_s)
-    : path_(path), in_(path, std::ios::binary), buf_(max_line + 1) {
+RecordingReader::RecordingReader(const std::string& path, double expected_period_s, Timing timing)
+    : path_(path),
+      in_(path, std::ios::binary),
+      buf_(max_line + 1),
+      timing_(timing),
+      grid_s_(expected_period_s) {
     if (!in_) throw RecordingError({path_, 0, 0}, "", "cannot open the file");
     if (!(expected_period_s > 0.0) || !std::isfinite(expected_period_s))
         throw RecordingError(
@@ -146,12 +150,14 @@ RecordingReader::RecordingReader(const std::string& path, double expected_period
             periods += median > 0.0 ? std::max(1.0, std::round(step / median)) : 1.0;
         }
         period_s_ = (last.t_s - first.t_s) / periods;
-        if (std::abs(period_s_ - expected_period_s) > period_tolerance * expected_period_s) {
+        if (timing_ == Timing::checked &&
+            std::abs(period_s_ - expected_period_s) > period_tolerance * expected_period_s) {
             fail(first.line, index_[0] + 1, "t_s",
                  "the file's sample period " + num(period_s_) + " s (lines " +
                      std::to_string(first.line) + "–" + std::to_string(last.line) +
                      ") differs from the configured " + num(expected_period_s) +
-                     " s by more than 1 %");
+                     " s by more than 1 %; to play it on the configured period, resample it "
+                     "(leaksim replay --resample, daq.replay.resample: true)");
         }
     }
 }
@@ -267,14 +273,53 @@ void RecordingReader::parse_cells(RecordingRow& row) {
 }
 
 bool RecordingReader::next(RecordingRow& row) {
+    const bool got = timing_ == Timing::resampled ? next_resampled(row) : next_row(row);
+    if (got) ++delivered_;
+    return got;
+}
+
+bool RecordingReader::next_row(RecordingRow& row) {
     if (ahead_next_ < ahead_count_) {
         row = ahead_[ahead_next_++];
-        ++delivered_;
         return true;
     }
-    if (!parse_row(row)) return false;
-    ++delivered_;
-    return true;
+    return parse_row(row);
+}
+
+bool RecordingReader::next_resampled(RecordingRow& row) {
+    if (!started_) {
+        if (!next_row(held_)) return false;
+        grid_origin_s_ = held_.t_s;
+        has_after_ = next_row(after_);
+        started_ = true;
+    }
+    // A row within a millionth of a period after the grid point is the grid point's: the
+    // file's time stamps are printed to a few digits.
+    const double slack = 1e-6 * grid_s_;
+    for (;;) {
+        const double t = grid_origin_s_ + static_cast<double>(grid_index_) * grid_s_;
+        while (has_after_ && after_.t_s <= t + slack) {
+            held_ = after_;
+            has_after_ = next_row(after_);
+        }
+        if (!has_after_ && t > held_.t_s + slack) return false;
+        ++grid_index_;
+        // In a gap of the file: no row to hold; the replay counts the missing samples. The grid
+        // goes on at the first point at or after the next row (has_after_: t is past the held
+        // row), in one step however long the gap.
+        if (t - held_.t_s > 1.5 * period_s_ && period_s_ > 0.0) {
+            const double k = std::ceil((after_.t_s - slack - grid_origin_s_) / grid_s_);
+            if (!(k < 9e15))
+                fail(after_.line, index_[0] + 1, "t_s",
+                     "time " + num(after_.t_s) + " s is beyond any sample of the " + num(grid_s_) +
+                         " s grid");
+            grid_index_ = std::max(grid_index_, static_cast<std::size_t>(k));
+            continue;
+        }
+        row = held_;
+        row.t_s = t;
+        return true;
+    }
 }
 
 }  // namespace leakd::common

@@ -305,6 +305,10 @@ static int leaksim_main(int argc, char** argv) {
         ->check(CLI::NonNegativeNumber);
     replay->add_option("--record", record, "write every cycle to this CSV");
     replay->add_option("--events", events, "write the events to this NDJSON file");
+    bool resample = false;
+    replay->add_flag("--resample", resample,
+                     "play a recording of another sample period on the configured one's grid "
+                     "(the same as --set daq.replay.resample=true)");
 
     auto* sweep = app.add_subcommand("sweep", "many leaks, several seeds, in parallel");
     sweep->add_option("--config", config, "configuration YAML")
@@ -416,7 +420,10 @@ static int leaksim_main(int argc, char** argv) {
         if (*run)
             return cmd_run(config, scenario, *seed_opt ? std::optional(seed) : std::nullopt, record,
                            events);
-        if (*replay) return cmd_replay(config, driver, input, cycles, record, events);
+        if (*replay) {
+            if (resample) g_overrides.emplace_back("daq.replay.resample=true");
+            return cmd_replay(config, driver, input, cycles, record, events);
+        }
         auto impose_options = [&](CLI::Option* from, CLI::Option* to, CLI::Option* head) {
             sim::ImposeOptions io;
             io.recording = recording;

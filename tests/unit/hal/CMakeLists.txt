@@ -4,6 +4,7 @@ leakd_add_test(test_hal
     test_daq_config.cpp
     test_recording_reader.cpp
     test_replay_daq.cpp
+    test_recording_resampling.cpp
     test_sim_daq.cpp
     test_temperature_inputs.cpp
   LIBS leakd_hal_sim leakd_hal_replay leakd_scenario)

@@ -7,6 +7,7 @@
 #include "config_error_of.hpp"
 #include "hal_test_support.hpp"
 #include "leakd/hal/comedi_settings.hpp"
+#include "leakd/hal/replay_settings.hpp"
 #include "leakd/hal/sim_settings.hpp"
 
 namespace {
@@ -17,6 +18,7 @@ using leakd::test::line_of;
 using leakd::common::ConfigError;
 using leakd::common::parse_config;
 using leakd::hal::ComediSettings;
+using leakd::hal::ReplaySettings;
 using leakd::hal::SimSettings;
 using leakd::test::prototype_with_daq;
 using testing::HasSubstr;
@@ -188,6 +190,27 @@ TEST(DaqConfig, ShuntAndGainTogetherAreRefused) {
         "daq:\n  driver: comedi\n  inputs:\n    q_in: {shunt_ohms: 250, volts_per_ma: 0.25}\n" +
         outputs_ok));
     EXPECT_THAT(e.what(), HasSubstr("either shunt_ohms or volts_per_ma"));
+}
+
+TEST(DaqConfig, TheReplaysResamplingAndLongestGapHaveDefaultsAndRanges) {
+    const auto plain = parse_config(
+        prototype_with_daq("daq: {driver: replay, replay: {input: a.csv}}\n"), "r.yaml");
+    EXPECT_FALSE(plain.daq.settings<ReplaySettings>().resample);
+    EXPECT_DOUBLE_EQ(plain.daq.settings<ReplaySettings>().max_gap_s, 3600.0);
+    const auto set = parse_config(
+        prototype_with_daq(
+            "daq: {driver: replay, replay: {input: a.csv, resample: true, max_gap_s: 60}}\n"),
+        "r.yaml");
+    EXPECT_TRUE(set.daq.settings<ReplaySettings>().resample);
+    EXPECT_DOUBLE_EQ(set.daq.settings<ReplaySettings>().max_gap_s, 60.0);
+    EXPECT_THAT(error_of(prototype_with_daq(
+                             "daq: {driver: replay, replay: {input: a.csv, max_gap_s: 0}}\n"))
+                    .what(),
+                HasSubstr("daq.replay.max_gap_s"));
+    EXPECT_THAT(error_of(prototype_with_daq(
+                             "daq: {driver: replay, replay: {input: a.csv, resample: maybe}}\n"))
+                    .what(),
+                HasSubstr("daq.replay.resample"));
 }
 
 TEST(DaqConfig, StrictnessAndRanges) {

@@ -69,6 +69,32 @@ TEST(HalAllocation, ReplayAndConversionCyclesAllocateNothing) {
     EXPECT_EQ(g_allocations.load(), 0) << "the HAL cycle allocated";
 }
 
+// Resampled (docs/recording.md, "Another sample period"): a file at a simulator's step, read on
+// the configured grid, with a gap of the file, allocates nothing either.
+TEST(HalAllocation, AResampledReplayAllocatesNothing) {
+    leakd::test::TempDir d;
+    std::ostringstream s;
+    s.precision(12);
+    s << "t_s,q_in_m3s,q_out_m3s,h_in_m,h_out_m\n";
+    for (int k = 0; k < 20000; ++k)
+        if (k < 9000 || k > 9500)
+            s << k * 0.01 << ",0.0046,0.0045," << 4.5 + 1e-4 * (k % 7) << ",1.2\n";
+    leakd::hal::ReplayDaq daq(d.write("fast.csv", s.str()), 0.118, true);
+    daq.configure();
+    leakd::hal::InputFrame in;
+    long cycles = 0;
+    g_allocations = 0;
+    g_counting = true;
+    while (!daq.exhausted()) {
+        if (!daq.read(in).ok()) break;
+        ++cycles;
+    }
+    g_counting = false;
+    EXPECT_EQ(cycles, 1695);  // 0 … 199.99 s on the 0.118 s grid: 1695 samples, 43 of them missing
+    EXPECT_EQ(daq.counters().missing_samples, 43u);
+    EXPECT_EQ(g_allocations.load(), 0) << "the resampled replay allocated";
+}
+
 TEST(HalAllocation, SimDaqCyclesAllocateNothingWithFaultsInjected) {
     auto cfg = leakd::common::parse_config(leakd::test::prototype_with_daq("daq: {driver: sim}\n"),
                                            "sim.yaml");

@@ -57,6 +57,27 @@ TEST(ReplayDaq, PlaysTheRecordingAsEngineeringValuesWithItsTimes) {
     EXPECT_FALSE(daq.reopen());
 }
 
+// Two recordings joined (or a corrupt time): a jump beyond daq.replay.max_gap_s stops the replay
+// with the line, instead of replaying the jump as missing samples for as long as it lasts.
+TEST(ReplayDaq, AJumpBeyondTheLongestGapStopsTheReplayNamingTheLine) {
+    std::ostringstream s;
+    s.precision(12);
+    s << "t_s,q_in_m3s,q_out_m3s,h_in_m,h_out_m\n";
+    for (int k = 0; k < 5; ++k)
+        s << k * dt << ",0.0046,0.0045,4.5,1.2\n";
+    s << "1e9,0.0046,0.0045,4.5,1.2\n";
+    leakd::test::TempDir d;
+    ReplayDaq daq(d.write("joined.csv", s.str()), dt, false, 60.0);
+    daq.configure();
+    InputFrame in;
+    for (int k = 0; k < 5; ++k)
+        ASSERT_TRUE(daq.read(in).ok()) << daq.last_error();
+    EXPECT_EQ(daq.read(in).status, IoStatus::bad_input);
+    EXPECT_THAT(daq.last_error(), HasSubstr("joined.csv:7: t_s: the time jumps by 1e+09 s"));
+    EXPECT_THAT(daq.last_error(), HasSubstr("daq.replay.max_gap_s, 60 s"));
+    EXPECT_FALSE(daq.exhausted());
+}
+
 // Real recorders jitter and miss samples (tests/data/whut-bench: ±5 %, doubled periods): each
 // row's own time is used, and a period beyond 1.5 of the file's is a gap of failed samples.
 TEST(ReplayDaq, JitterIsKeptAndADoubledPeriodIsAFailedSample) {

@@ -10,6 +10,13 @@
 // than as the value the recorder held for it. So are the optional temperature columns
 // t_in_c, t_out_c (°C; an empty cell or nan is a failed reading, NaN; absent, NaN throughout).
 //
+// Extension (docs/recording.md, "Another sample period"): opened with Timing::resampled, a file
+// of any period is delivered on the configured Δt's grid from its first time, each grid point
+// taking the latest row at or before it (what a DAQ polling the stream every Δt would read: a
+// faster file's rows are sampled, a slower file's held). A grid point more than 1.5 of the
+// file's own periods after that row falls in a gap of the file and is not delivered (a replay
+// counts it as a missing sample).
+//
 // Bad input throws RecordingError (a ConfigError) naming the file, line and column. The one
 // exception is a last line without its newline that does not parse: that is a write cut short
 // (a crash), left out and reported by truncated_tail().
@@ -50,6 +57,8 @@ struct RecordingRow {
 
 class RecordingReader {
   public:
+    /// Whether the file's period must match the configured Δt or is resampled to it.
+    enum class Timing { checked, resampled };
     /// The required columns, in the order of RecordingRow.
     static constexpr std::array<const char*, 5> required = {"t_s", "q_in_m3s", "q_out_m3s",
                                                             "h_in_m", "h_out_m"};
@@ -68,16 +77,24 @@ class RecordingReader {
     static constexpr double period_tolerance = 0.01;
 
     /// Opens `path`, reads the header and the first rows, and checks the period against
-    /// `expected_period_s` (docs/recording.md). Throws RecordingError.
-    RecordingReader(const std::string& path, double expected_period_s);
+    /// `expected_period_s` (docs/recording.md), or, resampled, takes it as the grid's.
+    /// Throws RecordingError.
+    RecordingReader(const std::string& path, double expected_period_s,
+                    Timing timing = Timing::checked);
 
-    /// The next row; false at the end of the file. Throws RecordingError for a bad row.
+    /// The next row (resampled: the next grid point's); false at the end of the file. Throws
+    /// RecordingError for a bad row.
     bool next(RecordingRow& row);
 
-    /// The period measured from the first rows (the expected one for a single-row file).
-    [[nodiscard]] double period_s() const { return period_s_; }
+    /// The period of the rows delivered: the one measured from the first rows (the expected
+    /// one for a single-row file); resampled, the configured Δt.
+    [[nodiscard]] double period_s() const {
+        return timing_ == Timing::resampled ? grid_s_ : period_s_;
+    }
+    /// The file's own period, measured from its first rows.
+    [[nodiscard]] double file_period_s() const { return period_s_; }
     [[nodiscard]] const std::string& path() const { return path_; }
-    /// Rows delivered so far.
+    /// Rows delivered so far (resampled: grid points).
     [[nodiscard]] std::size_t rows() const { return delivered_; }
     /// The file has at least one of the status columns.
     [[nodiscard]] bool has_status() const { return has_status_; }
@@ -90,6 +107,8 @@ class RecordingReader {
     [[nodiscard]] std::size_t truncated_tail() const { return truncated_line_; }
 
   private:
+    bool next_row(RecordingRow& row);
+    bool next_resampled(RecordingRow& row);
     bool read_line();
     bool parse_row(RecordingRow& row);
     void parse_cells(RecordingRow& row);
@@ -119,6 +138,14 @@ class RecordingReader {
     bool have_last_ = false;
     double period_s_ = 0.0;
     std::size_t delivered_ = 0;
+    // Resampled: the grid (its origin, step and next index), the latest row at or before the
+    // grid point and the row after it.
+    Timing timing_ = Timing::checked;
+    double grid_s_ = 0.0;
+    double grid_origin_s_ = 0.0;
+    std::size_t grid_index_ = 0;
+    RecordingRow held_{}, after_{};
+    bool started_ = false, has_after_ = false;
 };
 
 }  // namespace leakd::common
