@@ -64,6 +64,10 @@ TEST(TsNetReplay, ResampledToTheConfiguredPeriodItPlaysOnThatGrid) {
     EXPECT_EQ(s.missing_samples.value_or(-1), 0);
     EXPECT_TRUE(s.faults.empty()) << s.faults.front();
     EXPECT_NE(s.final_state, core::EngineState::fault);
+    // The same from the path alone (leaksim tune --input), as daq.replay says.
+    const sim::RunSummary by_path = sim::run_replay(config, trace, sim::RunOptions{});
+    EXPECT_EQ(by_path.samples, 509);
+    EXPECT_THROW(sim::run_replay(refused, trace, sim::RunOptions{}), std::exception);
 }
 
 }  // namespace

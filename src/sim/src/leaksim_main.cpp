@@ -392,6 +392,11 @@ static int leaksim_main(int argc, char** argv) {
     auto* tune_in =
         tune->add_option("--input", input, "leak-free recording CSV")->check(CLI::ExistingFile);
     tune_scn->excludes(tune_in);
+    bool tune_resample = false;
+    tune->add_flag("--resample", tune_resample,
+                   "with --input: play a recording of another sample period on the configured "
+                   "one's grid (the same as --set daq.replay.resample=true)")
+        ->needs(tune_in);
     tune->add_option("--sigmas", sigmas, "|a| ≥ this many std of Phi")->check(CLI::PositiveNumber);
     tune->add_option("--margin", margin, "|a| ≥ this times the deepest dip of Phi")
         ->check(CLI::PositiveNumber);
@@ -449,6 +454,7 @@ static int leaksim_main(int argc, char** argv) {
                 std::cerr << "leaksim tune: give --scenario or --input\n";
                 return 2;
             }
+            if (tune_resample) g_overrides.emplace_back("daq.replay.resample=true");
             return cmd_tune(config, scenario, input, sigmas, margin);
         }
         if (*plantcmd) return cmd_plant(config, scenario, record, sample_s);

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "leakd/hal/replay_daq.hpp"
+#include "leakd/hal/replay_settings.hpp"
 #include "leakd/hal/sim_daq.hpp"
 #include "leakd/scenario/scenario.hpp"
 #include "leakd/sim/event_log.hpp"
@@ -96,7 +97,8 @@ RunSummary run_scenario(const common::Config& config, const plant::Scenario& sce
 
 RunSummary run_replay(const common::Config& config, const std::string& input_csv,
                       const RunOptions& options) {
-    hal::ReplayDaq daq(input_csv, config.engine.sample_period_s);
+    const auto& r = config.daq.settings<hal::ReplaySettings>();
+    hal::ReplayDaq daq(input_csv, config.engine.sample_period_s, r.resample, r.max_gap_s);
     return run_replay(config, daq, options);
 }
 

@@ -32,8 +32,9 @@ struct RunOptions {
 RunSummary run_scenario(const common::Config& config, const plant::Scenario& scenario,
                         const RunOptions& options);
 
-/// Runs the detector on a recording (docs/recording.md). Throws common::RecordingError (with the
-/// line and column) when the file is bad.
+/// Runs the detector on a recording (docs/recording.md), resampled or not and with the longest
+/// gap as `daq.replay` says. Throws common::RecordingError (with the line and column) when the
+/// file is bad.
 RunSummary run_replay(const common::Config& config, const std::string& input_csv,
                       const RunOptions& options);
 
